@@ -1,0 +1,2 @@
+# placeholder: replaced by the message-types owner
+add_library(evrace_msgs INTERFACE)

@@ -1,0 +1,7 @@
+# One test executable per component; each folder mirrors the source tree.
+set(EVRACE_TEST_DIRS msgs core events driver tools)
+foreach(dir ${EVRACE_TEST_DIRS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,13 @@
+add_executable(evrace
+  main.cpp
+  cmd_info.cpp
+  cmd_convert.cpp
+  cmd_drive.cpp
+  cmd_echo.cpp
+  cmd_demo.cpp
+  cmd_bench.cpp
+  progress.cpp)
+target_include_directories(evrace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(evrace PRIVATE evrace_driver evrace_core evrace_events evrace_msgs
+  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+evrace_warnings(evrace)

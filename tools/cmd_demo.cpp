@@ -1,0 +1,5 @@
+// placeholder: replaced by its owner
+#include "commands.hpp"
+namespace evrace::tools {
+void register_demo(CLI::App& app) { (void)app; }
+}  // namespace evrace::tools

@@ -1,0 +1,16 @@
+#pragma once
+// Each `evrace` subcommand lives in its own file and registers itself on the CLI11 app.
+// A subcommand's callback throws on failure; main() prints the message and exits non-zero.
+
+#include <CLI/CLI.hpp>
+
+namespace evrace::tools {
+
+void register_info(CLI::App& app);       // cmd_info.cpp
+void register_convert(CLI::App& app);    // cmd_convert.cpp
+void register_drive(CLI::App& app);      // cmd_drive.cpp
+void register_echo(CLI::App& app);       // cmd_echo.cpp: subscribe and print rate/latency
+void register_demo(CLI::App& app);       // cmd_demo.cpp: the README's main job
+void register_bench(CLI::App& app);      // cmd_bench.cpp: `evrace bench transport|decode|files`
+
+}  // namespace evrace::tools
