@@ -1,3 +1,7 @@
-# placeholder: replaced by the component's owner
-add_library(evrace_events INTERFACE)
-target_include_directories(evrace_events INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# evrace_events: event value types, payload codecs, recording files, windows and histograms.
+# Plain library: no DDS, no OpenCV.
+file(GLOB EVRACE_EVENTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(evrace_events ${EVRACE_EVENTS_SOURCES})
+target_include_directories(evrace_events PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(evrace_events PUBLIC fmt::fmt)
+evrace_warnings(evrace_events)
