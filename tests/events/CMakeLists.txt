@@ -1,4 +1,7 @@
 file(GLOB EVRACE_TEST_EVENTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT EVRACE_TEST_EVENTS_SOURCES)
+  return()
+endif()
 add_executable(test_events ${EVRACE_TEST_EVENTS_SOURCES})
 target_link_libraries(test_events PRIVATE evrace_events GTest::gtest_main)
 target_compile_definitions(test_events PRIVATE
