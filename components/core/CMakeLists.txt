@@ -1,3 +1,20 @@
-# placeholder: replaced by the component's owner
-add_library(evrace_core INTERFACE)
-target_include_directories(evrace_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# evrace_core: the DDS runtime shared by every node (participant and QoS from XML, typed
+# publishers/subscribers, ROS names, parameters, logging, clocks, shutdown, diagnostics).
+add_library(evrace_core STATIC
+  src/clock.cpp
+  src/diagnostics.cpp
+  src/logging.cpp
+  src/params.cpp
+  src/participant.cpp
+  src/publisher.cpp
+  src/shutdown.cpp
+  src/stats.cpp
+  src/subscriber.cpp
+  src/topic_names.cpp)
+target_include_directories(evrace_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(evrace_core
+  PUBLIC evrace_msgs fastrtps fastcdr fmt::fmt yaml-cpp Threads::Threads
+  PRIVATE tinyxml2::tinyxml2)  # Fast DDS's own XML parser (found with fastrtps): line numbers
+target_compile_definitions(evrace_core PRIVATE
+  EVRACE_SOURCE_QOS_FILE="${PROJECT_SOURCE_DIR}/params/qos/evrace_qos.xml")
+evrace_warnings(evrace_core)
