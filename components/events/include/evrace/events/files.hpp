@@ -5,8 +5,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "evrace/events/event.hpp"
@@ -30,7 +32,8 @@ struct ReadStats {
   uint64_t events = 0;
   uint64_t out_of_range = 0;
   uint64_t time_backwards = 0;
-  uint64_t bad_records = 0;
+  uint64_t bad_records = 0;     // undecodable records/words (bad polarity, no time base, cut word)
+  uint64_t triggers = 0;        // external trigger words seen (.raw); not events
 };
 
 class EventReader {
@@ -55,7 +58,12 @@ class EventWriter {
   virtual void close() = 0;                                // flushes; idempotent
 };
 
+// The writable format for an output path's extension (.dat, .txt), if any.
+std::optional<FileFormat> writable_format(const std::filesystem::path& path);
+
 // Writable formats: Dat and Text. The format is taken from the extension (.dat, .txt).
+// The writer validates each event (time non-decreasing and representable, x/y inside a known
+// resolution, p 0/1) and throws FormatError naming the file and the event index otherwise.
 std::unique_ptr<EventWriter> open_writer(const std::filesystem::path& path, Resolution resolution);
 
 }  // namespace evrace::events

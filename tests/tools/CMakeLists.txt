@@ -1,0 +1,24 @@
+# Command-line checks: run the built `evrace` binary on generated files and check exit codes,
+# messages and outputs; plus unit tests of the progress bar (tools/progress.cpp).
+if(NOT TARGET evrace)
+  return()
+endif()
+add_executable(test_tools
+  test_cli_support.cpp
+  test_cli_info.cpp
+  test_cli_convert.cpp
+  test_progress.cpp
+  ${PROJECT_SOURCE_DIR}/tools/progress.cpp)
+target_include_directories(test_tools PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(test_tools PRIVATE evrace_events fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_tools PRIVATE
+  EVRACE_BIN="$<TARGET_FILE:evrace>"
+  EVRACE_SHARED_DATA_DIR="${EVRACE_SHARED_DATA_DIR}")
+add_dependencies(test_tools evrace)
+evrace_warnings(test_tools)
+gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 60)
+
+# Smoke: every subcommand this folder covers answers --help with exit code 0.
+add_test(NAME evrace_help COMMAND $<TARGET_FILE:evrace> --help)
+add_test(NAME evrace_info_help COMMAND $<TARGET_FILE:evrace> info --help)
+add_test(NAME evrace_convert_help COMMAND $<TARGET_FILE:evrace> convert --help)
