@@ -1,0 +1,128 @@
+// Batch norm + ReLU. Statistics are accumulated in double, serially in row order, so they are
+// the same for any thread count.
+
+#include "evrace/nn/batch_norm_relu.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace evrace::nn {
+
+BatchNormReLU::BatchNormReLU(int32_t channels, std::string name)
+    : channels_(channels), name_(std::move(name)) {
+  if (channels <= 0) {
+    throw std::invalid_argument(name_ + ": channel count must be positive, got " +
+                                std::to_string(channels));
+  }
+  gamma_ = Matrix::Ones(1, channels);
+  beta_ = Matrix::Zero(1, channels);
+  gamma_grad_ = Matrix::Zero(1, channels);
+  beta_grad_ = Matrix::Zero(1, channels);
+  running_mean_ = Matrix::Zero(1, channels);
+  running_var_ = Matrix::Ones(1, channels);
+}
+
+std::vector<Parameter> BatchNormReLU::parameters() {
+  return {{name_ + ".gamma", &gamma_, &gamma_grad_}, {name_ + ".beta", &beta_, &beta_grad_}};
+}
+
+std::vector<Buffer> BatchNormReLU::buffers() {
+  return {{name_ + ".running_mean", &running_mean_}, {name_ + ".running_var", &running_var_}};
+}
+
+void BatchNormReLU::initialize(Random& /*rng*/) {
+  gamma_.setOnes();
+  beta_.setZero();
+  running_mean_.setZero();
+  running_var_.setOnes();
+}
+
+Tensor BatchNormReLU::forward(const Tensor& input, const RunOptions& run) {
+  const Eigen::Index n = input.values.rows();
+  if (input.is_sparse()) {
+    require_sparse(input, channels_, name_);
+  } else {
+    require_dense(input, channels_, name_);
+  }
+  Eigen::RowVectorXf mean(channels_);
+  Eigen::RowVectorXf inv_std(channels_);
+  const bool batch_statistics = run.training && n > 0;
+  if (batch_statistics) {
+    std::vector<double> sum(static_cast<size_t>(channels_), 0.0);
+    for (Eigen::Index r = 0; r < n; ++r) {
+      for (int32_t c = 0; c < channels_; ++c) sum[c] += input.values(r, c);
+    }
+    std::vector<double> squares(static_cast<size_t>(channels_), 0.0);
+    for (int32_t c = 0; c < channels_; ++c) sum[c] /= static_cast<double>(n);
+    for (Eigen::Index r = 0; r < n; ++r) {
+      for (int32_t c = 0; c < channels_; ++c) {
+        const double d = input.values(r, c) - sum[c];
+        squares[c] += d * d;
+      }
+    }
+    for (int32_t c = 0; c < channels_; ++c) {
+      const double biased = squares[c] / static_cast<double>(n);
+      const double unbiased = n > 1 ? squares[c] / static_cast<double>(n - 1) : biased;
+      mean[c] = static_cast<float>(sum[c]);
+      inv_std[c] = static_cast<float>(1.0 / std::sqrt(biased + kEps));
+      running_mean_(0, c) = static_cast<float>((1.0 - kMomentum) * running_mean_(0, c) +
+                                               kMomentum * sum[c]);
+      running_var_(0, c) = static_cast<float>((1.0 - kMomentum) * running_var_(0, c) +
+                                              kMomentum * unbiased);
+    }
+  } else {
+    for (int32_t c = 0; c < channels_; ++c) {
+      mean[c] = running_mean_(0, c);
+      inv_std[c] = static_cast<float>(1.0 / std::sqrt(static_cast<double>(running_var_(0, c)) + kEps));
+    }
+  }
+  Matrix normalised = (input.values.rowwise() - mean).array().rowwise() * inv_std.array();
+  Tensor out = zeros_like(input);
+  out.values = ((normalised.array().rowwise() * gamma_.row(0).array()).rowwise() +
+                beta_.row(0).array())
+                   .max(0.0F)
+                   .matrix();
+  if (run.record) {
+    saved_.push_back({out, std::move(normalised), inv_std, batch_statistics});
+  }
+  return out;
+}
+
+Tensor BatchNormReLU::backward(const Tensor& grad_output, const RunOptions& /*run*/) {
+  if (saved_.empty()) {
+    throw std::logic_error(name_ + ": backward without a recorded forward");
+  }
+  Saved saved = std::move(saved_.back());
+  saved_.pop_back();
+  require_same_shape(grad_output, saved.output, name_);
+  const Eigen::Index n = grad_output.values.rows();
+  // Gradient after the ReLU: zero where the output was clipped.
+  Matrix g = (saved.output.values.array() > 0.0F).select(grad_output.values, 0.0F);
+  std::vector<double> sum_g(static_cast<size_t>(channels_), 0.0);
+  std::vector<double> sum_g_xhat(static_cast<size_t>(channels_), 0.0);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    for (int32_t c = 0; c < channels_; ++c) {
+      sum_g[c] += g(r, c);
+      sum_g_xhat[c] += static_cast<double>(g(r, c)) * saved.normalised(r, c);
+    }
+  }
+  for (int32_t c = 0; c < channels_; ++c) {
+    beta_grad_(0, c) += static_cast<float>(sum_g[c]);
+    gamma_grad_(0, c) += static_cast<float>(sum_g_xhat[c]);
+  }
+  Tensor grad_in = zeros_like(saved.output);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    for (int32_t c = 0; c < channels_; ++c) {
+      const double scale = static_cast<double>(gamma_(0, c)) * saved.inv_std[c];
+      double d = g(r, c);
+      if (saved.batch_statistics) {
+        // The batch mean and variance depend on every row: subtract their share.
+        d -= (sum_g[c] + saved.normalised(r, c) * sum_g_xhat[c]) / static_cast<double>(n);
+      }
+      grad_in.values(r, c) = static_cast<float>(scale * d);
+    }
+  }
+  return grad_in;
+}
+
+}  // namespace evrace::nn

@@ -1,0 +1,28 @@
+#pragma once
+// Gather-GEMM-scatter kernels for a 3x3 convolution driven by a rulebook, shared by the
+// submanifold and the strided convolution. Weight layout [9*Cin x Cout]: block k (rows
+// k*Cin .. k*Cin+Cin-1) is W[k], the Cin x Cout matrix of offset k.
+//
+// Determinism: forward and input-gradient work is split into chunks of a fixed number of sites
+// (not a fixed number of chunks), each output row is summed in offset order 0..8, and the
+// weight gradient is one task per offset. So results do not depend on the thread count.
+
+#include "evrace/nn/rulebook.hpp"
+#include "evrace/nn/tensor.hpp"
+#include "evrace/nn/thread_pool.hpp"
+
+namespace evrace::nn::detail {
+
+inline constexpr int64_t kSitesPerTask = 256;
+
+// out = bias (or 0) + sum_k gather(in, in_idx[k]) * W[k], scattered to out_idx[k].
+void rulebook_conv_forward(const Rulebook& rules, const Matrix& in, const Matrix& weight,
+                           const Matrix* bias, Matrix& out, ThreadPool* pool);
+// grad_in = sum_k gather(grad_out, out_idx[k]) * W[k]^T, scattered to in_idx[k] (overwrites).
+void rulebook_conv_backward_input(const Rulebook& rules, const Matrix& grad_out,
+                                  const Matrix& weight, Matrix& grad_in, ThreadPool* pool);
+// grad_weight[k] += gather(in, in_idx[k])^T * gather(grad_out, out_idx[k]).
+void rulebook_conv_backward_weight(const Rulebook& rules, const Matrix& in,
+                                   const Matrix& grad_out, Matrix& grad_weight, ThreadPool* pool);
+
+}  // namespace evrace::nn::detail

@@ -1,0 +1,8 @@
+file(GLOB EVRACE_TEST_NN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT EVRACE_TEST_NN_SOURCES)
+  return()
+endif()
+add_executable(test_nn ${EVRACE_TEST_NN_SOURCES})
+target_link_libraries(test_nn PRIVATE evrace_nn GTest::gtest_main)
+evrace_warnings(test_nn)
+gtest_discover_tests(test_nn DISCOVERY_TIMEOUT 60)
