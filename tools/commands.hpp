@@ -11,6 +11,6 @@ void register_convert(CLI::App& app);    // cmd_convert.cpp
 void register_drive(CLI::App& app);      // cmd_drive.cpp
 void register_echo(CLI::App& app);       // cmd_echo.cpp: subscribe and print rate/latency
 void register_demo(CLI::App& app);       // cmd_demo.cpp: the README's main job
-void register_bench(CLI::App& app);      // cmd_bench.cpp: `evrace bench transport|decode|files`
+void register_bench(CLI::App& app);      // cmd_bench.cpp: `evrace bench transport` (decode and file figures: benchmarks/)
 
 }  // namespace evrace::tools

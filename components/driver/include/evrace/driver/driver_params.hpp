@@ -1,0 +1,50 @@
+#pragma once
+// The driver's parameters (node name "driver"), loaded from params/driver.yaml with core's
+// ParamFile. The defaults live here only; the YAML documents unit and range beside each value.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "evrace/driver/driver_loop.hpp"
+#include "evrace/driver/event_source.hpp"
+#include "evrace/driver/synthetic_source.hpp"
+
+namespace evrace::core {
+class ParamFile;
+}
+
+namespace evrace::driver {
+
+struct DriverParams {
+  std::string source = "synthetic";  // "synthetic" (embedded gate stream) or "file"
+  std::string file;                  // recording played when source is "file"
+  std::string mode = "real_time";    // "real_time", "rate" (scaled by rate), "afap"
+  double rate = 1.0;                 // playback speed factor for mode "rate"
+  bool loop = false;                 // restart at the end of the source
+  long period_us = 1000;             // packet length in sensor time; 0 = cut by count
+  unsigned long events_per_packet = 0;  // cut by count when > 0 (period_us must then be 0)
+  std::string encoding = "evt3";     // payload encoding: "evt3" or "mono"
+  std::string topic = "/event_camera/events";
+  std::string frame_id = "event_camera";
+  unsigned sensor_width = 0;         // for files that declare no size (text); 0 = from the file
+  unsigned sensor_height = 0;
+  unsigned long read_chunk_events = 16384;
+  double diagnostics_period_s = 1.0;
+  SyntheticConfig synthetic;         // "synthetic.rate_eps", ".duration_s", ".seed", ...
+};
+
+// Reads every driver key from the file, checks types, ranges and combinations, and calls finish()
+// (unknown keys are errors). Throws core::ParamError naming the source, key and value.
+DriverParams load_driver_params(core::ParamFile& file);
+// Convenience: path may be empty (defaults only); overrides are "key:=value" (ROS -p syntax).
+DriverParams load_driver_params(const std::string& path, const std::vector<std::string>& overrides);
+
+DriverLoopConfig loop_config(const DriverParams& params);
+// The configured source; throws events::FormatError for a file that cannot be opened.
+std::unique_ptr<EventSource> make_source(const DriverParams& params);
+
+// Quotes a string as a YAML scalar for an override ("file:=" + yaml_quote(path)).
+std::string yaml_quote(const std::string& text);
+
+}  // namespace evrace::driver
