@@ -6,7 +6,8 @@
 // The publisher pre-builds 250 ms of the synthetic gate stream as 1 ms mono packets and replays
 // them in real time (time_base shifted each replay, so the decoded stream stays continuous): the
 // benchmark measures transport, not the event generator. Latency = receive time - header.stamp
-// (host time of a packet's first event), so it includes the packet period.
+// (host time of a packet's first event), so it includes the packet period; transport latency =
+// DDS reception - source timestamp (write() to reception), the middleware's share alone.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -90,13 +91,14 @@ void run_worker(const WorkerOptions& o) {
   packetizer.flush(ring);
   if (ring.empty()) throw std::runtime_error("bench worker: no packets generated");
   const int64_t ring_span_ns = int64_t{250'000'000} / pc.period_ns * pc.period_ns;
+  // Messages are filled once; per packet only stamp, seq and time_base change.
   std::vector<EventPacket> messages(ring.size());
-  std::vector<driver::Packet> templates = ring;
   driver::PacketMeta meta;
   meta.encoding = "mono";
   meta.frame_id = "bench_camera";
   meta.resolution = source.resolution();
   for (size_t i = 0; i < ring.size(); ++i) driver::fill_message(ring[i], 0, meta, messages[i]);
+  const std::vector<driver::Packet>& templates = ring;
 
   core::ParticipantOptions po;
   po.node_name = "bench_driver";
@@ -178,6 +180,7 @@ struct RunResult {
   uint64_t decode_drops = 0;
   double publish_s = 0;
   double p50_ms = 0, p90_ms = 0, p99_ms = 0, max_ms = 0;
+  double transport_p50_ms = 0, transport_p99_ms = 0, transport_max_ms = 0;
 };
 
 std::string read_all(int fd) {
@@ -197,7 +200,9 @@ RunResult run_one(core::Participant& participant, const BenchOptions& o, const P
   driver::PacketMonitor monitor;
   core::Subscriber<EventPacketPubSub> subscriber(
       participant, topic,
-      [&monitor](const EventPacket& msg) { monitor.on_packet(msg, core::now_ns()); },
+      [&monitor](const EventPacket& msg, const core::SampleMeta& meta) {
+        monitor.on_packet(msg, core::now_ns(), meta);
+      },
       profile.reader, core::QosLookup::fallback_only);
 
   std::vector<std::string> args = {"evrace", "bench", "publish-worker", "--topic", topic,
@@ -248,7 +253,9 @@ RunResult run_one(core::Participant& participant, const BenchOptions& o, const P
   r.pub_late_p99_ms = pub.at("lateness_p99_ms").get<double>();
   r.publish_s = static_cast<double>(pub.at("end_ns").get<int64_t>() - pub.at("start_ns").get<int64_t>()) * 1e-9;
   const driver::MonitorTotals t = monitor.totals();
-  const core::StatsSnapshot whole = monitor.take_whole(core::monotonic_ns());
+  const int64_t now = core::monotonic_ns();
+  const core::StatsSnapshot whole = monitor.take_whole(now);
+  const core::StatsSnapshot transport = monitor.take_transport_whole(now);
   r.received_packets = t.packets;
   r.received_events = t.events;
   r.seq_gaps = t.seq_gaps;
@@ -257,6 +264,9 @@ RunResult run_one(core::Participant& participant, const BenchOptions& o, const P
   r.p90_ms = whole.latency_p90_ms;
   r.p99_ms = whole.latency_p99_ms;
   r.max_ms = whole.latency_max_ms;
+  r.transport_p50_ms = transport.latency_p50_ms;
+  r.transport_p99_ms = transport.latency_p99_ms;
+  r.transport_max_ms = transport.latency_max_ms;
   return r;
 }
 
@@ -279,11 +289,13 @@ void run_bench(const BenchOptions& o) {
              "  {} us mono packets, {:.1f} s per run, {} CPUs, load average {}\n",
              o.period_us, o.duration_s, std::thread::hardware_concurrency(), load_before);
   fmt::print("  latency = receive time - header.stamp (first event of the packet; includes the period)\n");
+  fmt::print("  transport = DDS reception - source timestamp (write() to reception, no packet period)\n");
   fmt::print("  pub late = how late the publisher released packets (CPU contention on its side)\n\n");
-  fmt::print("{:<12} {:>8} {:>9} {:>9} {:>10} {:>12} {:>8} {:>8} {:>8} {:>10}\n", "profile", "offered",
-             "published", "delivered", "lost pkts", "lost events", "p50 ms", "p99 ms", "max ms", "pub late");
-  fmt::print("{:<12} {:>8} {:>9} {:>9} {:>10} {:>12} {:>8} {:>8} {:>8} {:>10}\n", "", "Mev/s", "Mev/s",
-             "Mev/s", "", "", "", "", "", "p99 ms");
+  fmt::print("{:<12} {:>8} {:>9} {:>9} {:>10} {:>12} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}\n", "profile",
+             "offered", "published", "delivered", "lost pkts", "lost events", "p50 ms", "p99 ms", "max ms",
+             "transport", "transport", "pub late");
+  fmt::print("{:<12} {:>8} {:>9} {:>9} {:>10} {:>12} {:>8} {:>8} {:>8} {:>9} {:>9} {:>10}\n", "", "Mev/s",
+             "Mev/s", "Mev/s", "", "", "", "", "", "p50 ms", "p99 ms", "p99 ms");
   std::fflush(stdout);
   std::vector<RunResult> results;
   int index = 0;
@@ -292,12 +304,14 @@ void run_bench(const BenchOptions& o) {
       const RunResult r = run_one(participant, o, profile, rate, index++);
       const uint64_t lost_packets = r.published_packets > r.received_packets ? r.published_packets - r.received_packets : 0;
       const uint64_t lost_events = r.published_events > r.received_events ? r.published_events - r.received_events : 0;
-      fmt::print("{:<12} {:>8.2f} {:>9.2f} {:>9.2f} {:>10} {:>12} {:>8.2f} {:>8.2f} {:>8.2f} {:>10.2f}\n", r.profile,
+      fmt::print("{:<12} {:>8.2f} {:>9.2f} {:>9.2f} {:>10} {:>12} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.3f} {:>9.3f} "
+                 "{:>10.2f}\n", r.profile,
                  r.offered_mev, static_cast<double>(r.published_events) / r.publish_s / 1e6,
                  static_cast<double>(r.received_events) / r.publish_s / 1e6,
                  fmt::format("{} ({:.2f}%)", lost_packets,
                              r.published_packets ? 100.0 * static_cast<double>(lost_packets) / static_cast<double>(r.published_packets) : 0.0),
-                 lost_events, r.p50_ms, r.p99_ms, r.max_ms, r.pub_late_p99_ms);
+                 lost_events, r.p50_ms, r.p99_ms, r.max_ms, r.transport_p50_ms, r.transport_p99_ms,
+                 r.pub_late_p99_ms);
       std::fflush(stdout);
       results.push_back(r);
     }
@@ -316,7 +330,10 @@ void run_bench(const BenchOptions& o) {
                       {"decode_drops", r.decode_drops},
                       {"delivered_mev_s", static_cast<double>(r.received_events) / r.publish_s / 1e6},
                       {"latency_p50_ms", r.p50_ms}, {"latency_p90_ms", r.p90_ms},
-                      {"latency_p99_ms", r.p99_ms}, {"latency_max_ms", r.max_ms}});
+                      {"latency_p99_ms", r.p99_ms}, {"latency_max_ms", r.max_ms},
+                      {"transport_latency_p50_ms", r.transport_p50_ms},
+                      {"transport_latency_p99_ms", r.transport_p99_ms},
+                      {"transport_latency_max_ms", r.transport_max_ms}});
     }
     const nlohmann::json doc = {{"benchmark", "transport"}, {"period_us", o.period_us},
                                 {"duration_s", o.duration_s}, {"encoding", "mono"},

@@ -2,6 +2,7 @@
 // time slice; _bbox.npy to _bbox.npy rewrites boxes in the N-AU-DR layout. Writes OUT through a
 // temporary file so that a failed conversion never leaves a half-written OUT behind.
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -61,6 +62,21 @@ fs::path temporary_for(const fs::path& output) {
   return output.parent_path() / (output.stem().string() + ".partial" + output.extension().string());
 }
 
+// Runs write(tmp) on OUT's temporary and renames it to OUT only when write succeeded; on failure
+// the temporary is removed and the error goes on.
+template <typename Write>
+void write_through_temporary(const fs::path& output, const Write& write) {
+  const fs::path tmp = temporary_for(output);
+  try {
+    write(tmp);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  fs::rename(tmp, output);
+}
+
 void check_paths(const ConvertOptions& o) {
   const fs::path in = o.input;
   const fs::path out = o.output;
@@ -79,9 +95,7 @@ void convert_boxes(const ConvertOptions& o) {
     throw std::runtime_error("--start-us/--duration-us apply to events, not to _bbox.npy boxes");
   }
   const auto boxes = ev::read_boxes(o.input);
-  const fs::path tmp = temporary_for(o.output);
-  ev::write_boxes(tmp, boxes);
-  fs::rename(tmp, o.output);
+  write_through_temporary(o.output, [&](const fs::path& tmp) { ev::write_boxes(tmp, boxes); });
   if (!o.quiet) fmt::print("{}: {} boxes written (N-AU-DR layout)\n", o.output, boxes.size());
 }
 
@@ -92,16 +106,21 @@ void convert_events(const ConvertOptions& o) {
                                          "(and .npy for _bbox.npy input)",
                                          o.output, lower_extension(o.output)));
   }
+  // Checked before any use: the ns times below must not overflow int64.
+  constexpr int64_t kMaxUs = INT64_MAX / 2000;
+  if (o.start_us && (*o.start_us < 0 || *o.start_us > kMaxUs)) {
+    throw std::runtime_error(fmt::format("--start-us {}: must be in [0, {}]", *o.start_us, kMaxUs));
+  }
+  if (o.duration_us && (*o.duration_us <= 0 || *o.duration_us > kMaxUs)) {
+    throw std::runtime_error(fmt::format("--duration-us {}: must be in [1, {}]", *o.duration_us, kMaxUs));
+  }
   auto reader = ev::open_reader(o.input);
   const ev::Resolution resolution = o.resolution.empty() ? reader->info().resolution : parse_resolution(o.resolution);
   const int64_t start_ns = o.start_us.value_or(0) * 1000;
   const int64_t end_ns = o.duration_us ? start_ns + *o.duration_us * 1000 : INT64_MAX;
-  if (o.start_us && *o.start_us < 0) throw std::runtime_error("--start-us must be >= 0");
-  if (o.duration_us && *o.duration_us <= 0) throw std::runtime_error("--duration-us must be > 0");
 
-  const fs::path tmp = temporary_for(o.output);
   uint64_t written = 0;
-  try {
+  write_through_temporary(o.output, [&](const fs::path& tmp) {
     auto writer = ev::open_writer(tmp, resolution);
     ProgressBar bar(fmt::format("converting {}", fs::path(o.input).filename().string()), reader->info().file_bytes,
                     ProgressBar::Unit::Bytes, progress_mode(o.progress, o.no_progress));
@@ -120,12 +139,7 @@ void convert_events(const ConvertOptions& o) {
     }
     writer->close();
     bar.update(reader->info().file_bytes);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
-  }
-  fs::rename(tmp, o.output);
+  });
   if (!o.quiet) {
     const auto& stats = reader->stats();
     fmt::print("{}: {} events written ({} -> {}); input dropped: outside resolution {}, time backwards {}, bad records {}\n",

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fmt/core.h>
 
@@ -62,8 +63,8 @@ void run_demo(const DemoOptions& o) {
   monitor.keep_recent(4000);
   core::Subscriber<event_camera_msgs::msg::EventPacketPubSubType> subscriber(
       sub_participant, params.topic,
-      [&monitor](const event_camera_msgs::msg::EventPacket& msg) {
-        monitor.on_packet(msg, core::now_ns());
+      [&monitor](const event_camera_msgs::msg::EventPacket& msg, const core::SampleMeta& meta) {
+        monitor.on_packet(msg, core::now_ns(), meta);
       },
       o.reliable ? core::profiles::reliable_reader : core::profiles::sensor_reader,
       o.reliable ? core::QosLookup::fallback_only : core::QosLookup::topic_then_fallback);
@@ -79,7 +80,9 @@ void run_demo(const DemoOptions& o) {
              profile_text(subscriber.profile(), subscriber.topic()));
   fmt::print("              (intra-process delivery off: samples cross the shared-memory transport)\n");
   fmt::print("  latency     receive time - header.stamp (host time of a packet's first event), so it\n");
-  fmt::print("              includes the {} us a packet takes to fill\n", params.period_us);
+  fmt::print("              includes the {} us a packet takes to fill; transport = DDS reception -\n",
+             params.period_us);
+  fmt::print("              source timestamp, the middleware's share alone\n");
   fmt::print("  also try    'evrace echo' in another terminal while this runs; Ctrl-C stops\n\n");
   std::fflush(stdout);
 
@@ -92,13 +95,16 @@ void run_demo(const DemoOptions& o) {
   node.start();
   const int64_t start = core::monotonic_ns();
   monitor.take_window(start);
+  monitor.take_transport_window(start);
   driver::MonitorTotals last{};
   while (shutdown.wait_for(std::chrono::seconds(1))) {
     const int64_t now = core::monotonic_ns();
     const core::StatsSnapshot w = monitor.take_window(now);
+    const core::StatsSnapshot transport = monitor.take_transport_window(now);
     const driver::MonitorTotals t = monitor.totals();
     fmt::print("[demo {:4.0f} s] {}\n", static_cast<double>(now - start) * 1e-9,
-               driver::format_status(w, t.seq_gaps - last.seq_gaps, t.decode_drops - last.decode_drops));
+               driver::format_status(w, transport, t.seq_gaps - last.seq_gaps,
+                                     t.decode_drops - last.decode_drops));
     std::fflush(stdout);
     last = t;
     if (static_cast<double>(now - start) * 1e-9 >= o.duration_s - 1e-3 || node.finished()) break;
@@ -110,12 +116,15 @@ void run_demo(const DemoOptions& o) {
 
   const auto& c = node.counters();
   const driver::MonitorTotals t = monitor.totals();
-  const core::StatsSnapshot whole = monitor.take_whole(core::monotonic_ns());
+  const int64_t end = core::monotonic_ns();
+  const core::StatsSnapshot whole = monitor.take_whole(end);
+  const core::StatsSnapshot transport = monitor.take_transport_whole(end);
   const uint64_t sent = c.packets.load();
   if (o.picture) {
+    const std::vector<events::Event> recent = monitor.recent_events();
     fmt::print("\nThe last {} events the subscriber decoded ({}x{} sensor; the gate's checkered frame):\n",
-               monitor.recent_events().size(), t.resolution.width, t.resolution.height);
-    fmt::print("{}", driver::render_ascii(monitor.recent_events(), t.resolution, 60, 22));
+               recent.size(), t.resolution.width, t.resolution.height);
+    fmt::print("{}", driver::render_ascii(recent, t.resolution, 60, 22));
   }
   fmt::print("\nSummary over {:.1f} s\n", elapsed);
   fmt::print("  published  {} packets, {} events ({:.2f} Mev/s), {:.1f} MB\n", sent, c.events.load(),
@@ -126,6 +135,8 @@ void run_demo(const DemoOptions& o) {
              t.decode_drops);
   fmt::print("  latency    p50 {:.2f} ms, p90 {:.2f} ms, p99 {:.2f} ms, max {:.2f} ms\n",
              whole.latency_p50_ms, whole.latency_p90_ms, whole.latency_p99_ms, whole.latency_max_ms);
+  fmt::print("  transport  p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms\n", transport.latency_p50_ms,
+             transport.latency_p99_ms, transport.latency_max_ms);
   fmt::print("  driver     late packets (> 1 ms behind schedule) {}, dropped events {}\n",
              c.late_packets.load(), c.dropped_events.load());
   std::fflush(stdout);

@@ -1,5 +1,6 @@
 // evrace echo: subscribe to an EventPacket topic, decode every packet and print rate, loss
-// (sequence gaps), latency (receive time - header.stamp) and decode drops once per second.
+// (sequence gaps), latency (receive time - header.stamp), transport latency (DDS reception -
+// source timestamp) and decode drops once per second.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -30,17 +31,20 @@ struct EchoOptions {
 };
 
 void print_summary(const char* who, driver::PacketMonitor& monitor) {
-  const core::StatsSnapshot whole = monitor.take_whole(core::monotonic_ns());
+  const int64_t now = core::monotonic_ns();
+  const core::StatsSnapshot whole = monitor.take_whole(now);
+  const core::StatsSnapshot transport = monitor.take_transport_whole(now);
   const driver::MonitorTotals t = monitor.totals();
   const double sent = static_cast<double>(t.packets + t.seq_gaps);
   fmt::print("{}: received {} packets ({} .. seq {}), {} events, {:.1f} MB; lost {} packets "
              "({:.3f} %), seq restarts {}; latency p50 {:.2f} p90 {:.2f} p99 {:.2f} max {:.2f} ms; "
-             "decode drops {}, unknown encoding {}\n",
+             "transport p50 {:.3f} p99 {:.3f} ms; decode drops {}, unknown encoding {}\n",
              who, t.packets, t.encoding.empty() ? "-" : t.encoding, t.last_seq, t.events,
              static_cast<double>(t.bytes) / 1e6, t.seq_gaps,
              sent > 0 ? 100.0 * static_cast<double>(t.seq_gaps) / sent : 0.0, t.seq_restarts,
              whole.latency_p50_ms, whole.latency_p90_ms, whole.latency_p99_ms,
-             whole.latency_max_ms, t.decode_drops, t.unknown_encoding);
+             whole.latency_max_ms, transport.latency_p50_ms, transport.latency_p99_ms,
+             t.decode_drops, t.unknown_encoding);
 }
 
 void run_echo(const EchoOptions& o) {
@@ -54,8 +58,8 @@ void run_echo(const EchoOptions& o) {
   driver::PacketMonitor monitor;
   core::Subscriber<event_camera_msgs::msg::EventPacketPubSubType> subscriber(
       participant, o.topic,
-      [&monitor](const event_camera_msgs::msg::EventPacket& msg) {
-        monitor.on_packet(msg, core::now_ns());
+      [&monitor](const event_camera_msgs::msg::EventPacket& msg, const core::SampleMeta& meta) {
+        monitor.on_packet(msg, core::now_ns(), meta);
       },
       o.reliable ? core::profiles::reliable_reader : core::profiles::sensor_reader,
       o.reliable ? core::QosLookup::fallback_only : core::QosLookup::topic_then_fallback);
@@ -66,10 +70,12 @@ void run_echo(const EchoOptions& o) {
   const int64_t start = core::monotonic_ns();
   driver::MonitorTotals last{};
   monitor.take_window(start);
+  monitor.take_transport_window(start);
   while (shutdown.wait_for(std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(o.period_s)))) {
     const int64_t now = core::monotonic_ns();
     const core::StatsSnapshot w = monitor.take_window(now);
+    const core::StatsSnapshot transport = monitor.take_transport_window(now);
     const driver::MonitorTotals t = monitor.totals();
     if (t.packets == 0) {
       fmt::print("[echo {:7.1f} s] waiting for packets (publishers matched: {}, incompatible QoS: {})\n",
@@ -77,7 +83,8 @@ void run_echo(const EchoOptions& o) {
                  subscriber.incompatible_qos());
     } else {
       fmt::print("[echo {:7.1f} s] {}\n", static_cast<double>(now - start) * 1e-9,
-                 driver::format_status(w, t.seq_gaps - last.seq_gaps, t.decode_drops - last.decode_drops));
+                 driver::format_status(w, transport, t.seq_gaps - last.seq_gaps,
+                                       t.decode_drops - last.decode_drops));
     }
     std::fflush(stdout);
     last = t;

@@ -1,6 +1,7 @@
 // `evrace info FILE...`: what a recording holds (format, resolution, events, rate, polarity,
 // time span, what the reader dropped), as text or one JSON object per line (--json).
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -79,6 +80,7 @@ void info_events(const std::string& file, const InfoOptions& options) {
                     ProgressBar::Unit::Bytes, progress_mode(options.progress, options.no_progress));
     std::vector<ev::Event> chunk;
     while (reader->read(chunk, 1 << 16)) {
+      if (chunk.empty()) continue;  // a block whose events were all dropped
       if (s.events == 0) s.t_first_ns = chunk.front().t_ns;
       s.t_last_ns = chunk.back().t_ns;
       for (const auto& e : chunk) {

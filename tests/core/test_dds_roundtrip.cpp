@@ -15,6 +15,7 @@
 
 #include "diagnostic_msgs/msg/DiagnosticArrayPubSubTypes.h"
 #include "event_camera_msgs/msg/EventPacketPubSubTypes.h"
+#include "evrace/core/clock.hpp"
 #include "evrace/core/diagnostics.hpp"
 #include "evrace/core/participant.hpp"
 #include "evrace/core/publisher.hpp"
@@ -211,4 +212,42 @@ TEST(DdsRoundTrip, GivenTopicWithOtherType_WhenSecondEndpointCreated_ThenDdsErro
   EXPECT_THROW(Publisher<DiagnosticArrayType>(p, "/evrace_test/typed", profiles::default_writer),
                DdsError);
   EXPECT_THROW(Publisher<EventPacketType>(p, "/evrace_test/x", "no_such_profile"), DdsError);
+}
+
+TEST(DdsRoundTrip, GivenAMetaCallback_WhenSamplesArrive_ThenSourceAndReceptionStampsBracketTheTrip) {
+  Participant sender(options("driver"));
+  Participant receiver(options("listener"));
+  struct Received {
+    std::uint64_t seq;
+    SampleMeta meta;
+  };
+  Inbox<Received> inbox;
+  Subscriber<EventPacketType> sub(
+      receiver, "/evrace_test/stamped",
+      [&](event_camera_msgs::msg::EventPacket& m, const SampleMeta& meta) {
+        inbox.push({m.seq(), meta});
+      },
+      profiles::reliable_reader, QosLookup::fallback_only);
+  Publisher<EventPacketType> pub(sender, "/evrace_test/stamped", profiles::reliable_writer,
+                                 QosLookup::fallback_only);
+  ASSERT_TRUE(pub.wait_for_matched(1, 10s));
+  ASSERT_TRUE(sub.wait_for_matched(1, 10s));
+  std::vector<std::int64_t> before;
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    before.push_back(now_ns());
+    ASSERT_TRUE(pub.publish(make_packet(i, 1000)));
+  }
+  ASSERT_TRUE(inbox.wait_for_count(3, 10s));
+  const std::int64_t after = now_ns();
+  std::lock_guard lock(inbox.mutex);
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    const Received& r = inbox.items[i];
+    EXPECT_EQ(r.seq, i);
+    // The writer stamps at write(), the reader at reception, both on the system clock; the
+    // header stamp (2023) plays no part.
+    EXPECT_GE(r.meta.source_timestamp_ns, before[i]) << "sample " << i;
+    EXPECT_LE(r.meta.source_timestamp_ns, r.meta.reception_timestamp_ns) << "sample " << i;
+    EXPECT_LE(r.meta.reception_timestamp_ns, after) << "sample " << i;
+  }
+  EXPECT_EQ(sub.received(), 3u);
 }

@@ -80,5 +80,42 @@ TEST(PacketMonitor, GivenEventsOnTheGate_WhenRendered_ThenThePictureHasTheReques
   EXPECT_EQ(render_ascii(events, {}, 20, 5), "");
 }
 
+TEST(PacketMonitor, GivenSampleStamps_WhenPacketsArrive_ThenTransportLatencyIsReceptionMinusSource) {
+  PacketMonitor monitor;
+  // End to end 5 ms; the DDS stamps say 0.1, 0.2, 0.3 and 0.4 ms of it were transport.
+  for (uint64_t seq = 0; seq < 4; ++seq) {
+    const core::SampleMeta meta{kStamp + 4'000'000, kStamp + 4'000'000 + static_cast<int64_t>(seq + 1) * 100'000};
+    monitor.on_packet(make_msg(seq, {10}), kStamp + 5'000'000, meta);
+  }
+  monitor.on_packet(make_msg(4, {10}), kStamp + 5'000'000);  // no stamps: end to end only
+  const core::StatsSnapshot transport = monitor.take_transport_whole(0);
+  EXPECT_EQ(transport.latency_samples, 4U);
+  EXPECT_NEAR(transport.latency_p50_ms, 0.2, 1e-9);
+  EXPECT_NEAR(transport.latency_p99_ms, 0.4, 1e-9);
+  const core::StatsSnapshot whole = monitor.take_whole(0);
+  EXPECT_EQ(whole.latency_samples, 5U);
+  EXPECT_NEAR(whole.latency_p50_ms, 5.0, 1e-9);
+  EXPECT_EQ(monitor.totals().packets, 5U);
+  const std::string line = format_status(whole, transport, 0, 0);
+  EXPECT_NE(line.find("latency p50 5.00 p99 5.00"), std::string::npos) << line;
+  EXPECT_NE(line.find("transport p50 0.200 p99 0.400 ms"), std::string::npos) << line;
+}
+
+TEST(PacketMonitor, GivenKeepRecent_WhenMorePacketsArrive_ThenOnlyTheNewestEventsStayInOrder) {
+  PacketMonitor monitor;
+  monitor.keep_recent(3);
+  monitor.on_packet(make_msg(0, {1, 2}), kStamp);
+  monitor.on_packet(make_msg(1, {3, 4, 5, 6}), kStamp);
+  std::vector<events::Event> recent = monitor.recent_events();
+  ASSERT_EQ(recent.size(), 3U);
+  EXPECT_EQ(recent[0].t_ns, 4'000);
+  EXPECT_EQ(recent[2].t_ns, 6'000);
+  monitor.on_packet(make_msg(2, {7}), kStamp);
+  recent = monitor.recent_events();
+  ASSERT_EQ(recent.size(), 3U);
+  EXPECT_EQ(recent[0].t_ns, 5'000);
+  EXPECT_EQ(recent[2].t_ns, 7'000);
+}
+
 }  // namespace
 }  // namespace evrace::driver

@@ -110,6 +110,19 @@ TEST(CliConvert, GivenBadResolutionText_WhenConverted_ThenExit1Explains) {
   EXPECT_TRUE(contains(r.err, "--resolution '240by180'")) << r.err;
 }
 
+TEST(CliConvert, GivenNegativeStartOrZeroDuration_WhenConverted_ThenExit1NamesOptionAndValue) {
+  const auto dir = scratch_dir();
+  const auto dat = write_dat(dir, sample_events(10, 240, 180));
+  auto r = run_evrace({"convert", "--start-us", "-5", dat.string(), (dir / "o.dat").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.err, "--start-us -5")) << r.err;
+  r = run_evrace({"convert", "--duration-us", "0", dat.string(), (dir / "o.dat").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.err, "--duration-us 0")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.dat"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.partial.dat"));
+}
+
 TEST(CliConvert, GivenBoxes_WhenConvertedNpyToNpy_ThenSameBoxes) {
   const auto dir = scratch_dir();
   const std::vector<events::Box> boxes = {{100, 1, 2, 3, 4, 0, 0.5f, 1}, {200, 5, 6, 7, 8, 0, 1, 2}};

@@ -8,7 +8,8 @@
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <thread>
+
+#include "wait_for_matched.hpp"
 
 namespace evrace::core::detail {
 
@@ -54,12 +55,7 @@ int WriterEndpoint::matched() const {
 }
 
 bool WriterEndpoint::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (matched() < count) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
+  return wait_for_matched_count([this] { return matched(); }, count, timeout);
 }
 
 }  // namespace evrace::core::detail

@@ -8,9 +8,10 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <thread>
 
+#include "evrace/core/clock.hpp"
 #include "evrace/core/logging.hpp"
+#include "wait_for_matched.hpp"
 
 namespace evrace::core::detail {
 
@@ -41,6 +42,14 @@ void CountingReaderListener::on_requested_incompatible_qos(
   incompatible_qos.store(status.total_count, std::memory_order_relaxed);
   Logger("dds").warn("reader on {} found a writer with incompatible QoS (policy id {})", ros_name,
                      status.last_policy_id);
+}
+
+SampleMeta sample_meta(const dds::SampleInfo& info) {
+  SampleMeta meta;
+  meta.source_timestamp_ns = info.source_timestamp.to_ns();
+  meta.reception_timestamp_ns = info.reception_timestamp.to_ns();
+  if (meta.reception_timestamp_ns == 0) meta.reception_timestamp_ns = now_ns();
+  return meta;
 }
 
 ReaderEndpoint::ReaderEndpoint(Participant& p, std::string_view topic, const dds::TypeSupport& type,
@@ -77,12 +86,7 @@ int ReaderEndpoint::matched() const {
 }
 
 bool ReaderEndpoint::wait_for_matched(int count, std::chrono::milliseconds timeout) const {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (matched() < count) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
+  return wait_for_matched_count([this] { return matched(); }, count, timeout);
 }
 
 }  // namespace evrace::core::detail

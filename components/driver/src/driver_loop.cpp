@@ -28,7 +28,8 @@ DriverLoop::DriverLoop(EventSource& source, const DriverLoopConfig& config, Cloc
       pacer_(config.mode, config.rate, clock),
       packetizer_(config.packets) {
   if (config_.read_chunk_events == 0) {
-    throw std::invalid_argument("driver loop: read_chunk_events must be > 0");
+    throw std::invalid_argument(
+        fmt::format("driver loop: read_chunk_events must be > 0, not {}", config_.read_chunk_events));
   }
 }
 

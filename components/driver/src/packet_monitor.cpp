@@ -11,11 +11,24 @@
 namespace evrace::driver {
 
 namespace {
+constexpr size_t kWindowLatencies = 8192;
 constexpr size_t kWholeRunLatencies = 1U << 18;  // about 4 min of 1 ms packets
 }
 
 PacketMonitor::PacketMonitor(bool keep_events)
-    : keep_events_(keep_events), window_(8192), whole_(kWholeRunLatencies) {}
+    : keep_events_(keep_events),
+      window_(kWindowLatencies),
+      whole_(kWholeRunLatencies),
+      transport_window_(kWindowLatencies),
+      transport_whole_(kWholeRunLatencies) {}
+
+void PacketMonitor::on_packet(const event_camera_msgs::msg::EventPacket& msg, int64_t receive_ns,
+                              const core::SampleMeta& meta) {
+  on_packet(msg, receive_ns);
+  const int64_t transport_ns = meta.reception_timestamp_ns - meta.source_timestamp_ns;
+  transport_window_.record(transport_ns);
+  transport_whole_.record(transport_ns);
+}
 
 void PacketMonitor::on_packet(const event_camera_msgs::msg::EventPacket& msg, int64_t receive_ns) {
   std::lock_guard lock(mutex_);
@@ -63,9 +76,12 @@ void PacketMonitor::on_packet(const event_camera_msgs::msg::EventPacket& msg, in
       kept_.insert(kept_.end(), scratch_.begin(), scratch_.end());
     }
     if (recent_max_ > 0) {
-      recent_.insert(recent_.end(), scratch_.begin(), scratch_.end());
-      while (recent_.size() > recent_max_) {
-        recent_.pop_front();
+      // Only the newest recent_max_ events can stay: copy no more than those.
+      const size_t n = std::min(scratch_.size(), recent_max_);
+      recent_.insert(recent_.end(), scratch_.end() - static_cast<std::ptrdiff_t>(n), scratch_.end());
+      if (recent_.size() > recent_max_) {
+        recent_.erase(recent_.begin(),
+                      recent_.begin() + static_cast<std::ptrdiff_t>(recent_.size() - recent_max_));
       }
     }
   }
@@ -81,6 +97,14 @@ core::StatsSnapshot PacketMonitor::take_window(int64_t monotonic_now_ns) {
 
 core::StatsSnapshot PacketMonitor::take_whole(int64_t monotonic_now_ns) {
   return whole_.take(monotonic_now_ns);
+}
+
+core::StatsSnapshot PacketMonitor::take_transport_window(int64_t monotonic_now_ns) {
+  return transport_window_.take(monotonic_now_ns);
+}
+
+core::StatsSnapshot PacketMonitor::take_transport_whole(int64_t monotonic_now_ns) {
+  return transport_whole_.take(monotonic_now_ns);
 }
 
 void PacketMonitor::keep_recent(size_t max_events) {
@@ -100,6 +124,16 @@ std::string format_status(const core::StatsSnapshot& w, uint64_t lost_in_window,
       "decode drops {}",
       w.rate_hz, w.items_per_s / 1e6, lost_in_window, w.latency_p50_ms, w.latency_p99_ms,
       w.latency_max_ms, decode_drops_in_window);
+}
+
+std::string format_status(const core::StatsSnapshot& w, const core::StatsSnapshot& transport,
+                          uint64_t lost_in_window, uint64_t decode_drops_in_window) {
+  return fmt::format(
+      "{:6.0f} packets/s {:7.3f} Mev/s | lost {} | latency p50 {:.2f} p99 {:.2f} max {:.2f} ms | "
+      "transport p50 {:.3f} p99 {:.3f} ms | decode drops {}",
+      w.rate_hz, w.items_per_s / 1e6, lost_in_window, w.latency_p50_ms, w.latency_p99_ms,
+      w.latency_max_ms, transport.latency_p50_ms, transport.latency_p99_ms,
+      decode_drops_in_window);
 }
 
 std::string render_ascii(const std::vector<events::Event>& events, events::Resolution resolution,

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
+#include <vector>
 
 #include "evrace/events/codec.hpp"
 
@@ -13,6 +15,31 @@ std::unique_ptr<PacketDecoder> make_evt3_decoder(Resolution resolution);
 std::unique_ptr<PacketDecoder> make_libcaer_decoder(Resolution resolution);
 std::unique_ptr<PacketEncoder> make_mono_encoder();
 std::unique_ptr<PacketEncoder> make_evt3_encoder();
+
+// Base of the decoders of fixed-size records whose packets stand alone (mono, libcaer): no state
+// to reset between packets.
+class FixedRecordDecoder : public PacketDecoder {
+ public:
+  void reset() override {}
+
+ protected:
+  FixedRecordDecoder(Resolution resolution, size_t record_bytes)
+      : resolution_(resolution), record_bytes_(record_bytes) {}
+  // Number of whole records in payload, with room reserved for them in out; a truncated last
+  // record counts as one bad word.
+  size_t begin_records(std::span<const uint8_t> payload, DecodeStats& stats,
+                       std::vector<Event>& out) const {
+    if (payload.size() % record_bytes_ != 0) stats.bad_words += 1;
+    const size_t count = payload.size() / record_bytes_;
+    out.reserve(out.size() + count);
+    return count;
+  }
+
+  Resolution resolution_;
+
+ private:
+  size_t record_bytes_;
+};
 
 // Little-endian loads/stores that do not depend on alignment (payload bytes come from DDS).
 inline uint16_t load_le16(const uint8_t* p) {

@@ -9,16 +9,14 @@ namespace {
 constexpr size_t kLibcaerBytes = 8;
 constexpr int64_t kRolloverNs = (int64_t{1} << 31) * 1000;  // int32 us timestamp wraps at 2^31
 
-class LibcaerDecoder final : public PacketDecoder {
+class LibcaerDecoder final : public FixedRecordDecoder {
  public:
-  explicit LibcaerDecoder(Resolution resolution) : resolution_(resolution) {}
+  explicit LibcaerDecoder(Resolution resolution) : FixedRecordDecoder(resolution, kLibcaerBytes) {}
 
   DecodeStats decode(std::span<const uint8_t> payload, uint64_t time_base_ns,
                      std::vector<Event>& out) override {
     DecodeStats stats;
-    const size_t count = payload.size() / kLibcaerBytes;
-    if (payload.size() % kLibcaerBytes != 0) stats.bad_words += 1;  // truncated last record
-    out.reserve(out.size() + count);
+    const size_t count = begin_records(payload, stats, out);
     const bool check_range = resolution_.known();
     // As the libcaer driver's decoder: time_base holds the high part; a timestamp smaller than
     // the previous one inside the packet is a rollover of the 31-bit us counter.
@@ -54,11 +52,6 @@ class LibcaerDecoder final : public PacketDecoder {
     }
     return stats;
   }
-
-  void reset() override {}
-
- private:
-  Resolution resolution_;
 };
 
 }  // namespace

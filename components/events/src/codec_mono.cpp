@@ -12,16 +12,14 @@ namespace {
 constexpr size_t kMonoBytes = 8;
 constexpr uint32_t kMonoMaxY = 0x7FFF;  // 15 bits
 
-class MonoDecoder final : public PacketDecoder {
+class MonoDecoder final : public FixedRecordDecoder {
  public:
-  explicit MonoDecoder(Resolution resolution) : resolution_(resolution) {}
+  explicit MonoDecoder(Resolution resolution) : FixedRecordDecoder(resolution, kMonoBytes) {}
 
   DecodeStats decode(std::span<const uint8_t> payload, uint64_t time_base_ns,
                      std::vector<Event>& out) override {
     DecodeStats stats;
-    const size_t count = payload.size() / kMonoBytes;
-    if (payload.size() % kMonoBytes != 0) stats.bad_words += 1;  // truncated last record
-    out.reserve(out.size() + count);
+    const size_t count = begin_records(payload, stats, out);
     const bool check_range = resolution_.known();
     const auto base = static_cast<int64_t>(time_base_ns);
     // Mono packets are independent of each other, so "backwards" is judged inside one packet.
@@ -49,11 +47,6 @@ class MonoDecoder final : public PacketDecoder {
     }
     return stats;
   }
-
-  void reset() override {}
-
- private:
-  Resolution resolution_;
 };
 
 class MonoEncoder final : public PacketEncoder {

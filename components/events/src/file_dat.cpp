@@ -131,7 +131,7 @@ class DatReader final : public EventReader {
 class DatWriter final : public EventWriter {
  public:
   DatWriter(const std::filesystem::path& path, Resolution resolution)
-      : out_(path), resolution_(resolution) {
+      : out_(path), check_(out_.name(), resolution, kMaxCoordinate) {
     if (resolution.width > kMaxCoordinate + 1 || resolution.height > kMaxCoordinate + 1) {
       throw FormatError(fmt::format("{}: resolution {}x{} exceeds the 14-bit .dat coordinates",
                                     out_.name(), resolution.width, resolution.height));
@@ -171,8 +171,7 @@ class DatWriter final : public EventWriter {
         store_u32(record, static_cast<uint32_t>(e.t_ns / 1000));  // .dat carries us: sub-us dropped
         store_u32(record + 4, uint32_t{e.x} | uint32_t{e.y} << 14 | uint32_t{e.p} << 28);
         record += kRecordBytes;
-        last_t_ns_ = e.t_ns;
-        ++written_;
+        check_.accepted(e);
       }
       out_.flush_if_full();
     }
@@ -184,25 +183,14 @@ class DatWriter final : public EventWriter {
   // Empty when the event can be written, else the error message.
   std::string check(const Event& e) const {
     if (e.t_ns < 0 || e.t_ns / 1000 > int64_t{UINT32_MAX}) {
-      return (fmt::format("{}: event #{}: time {} ns does not fit the 32-bit microsecond field",
-                                    out_.name(), written_, e.t_ns));
+      return fmt::format("{}: event #{}: time {} ns does not fit the 32-bit microsecond field",
+                         out_.name(), check_.written(), e.t_ns);
     }
-    if (e.t_ns < last_t_ns_) {
-      return fmt::format("{}: event #{}: time {} ns goes backwards (previous {} ns)", out_.name(),
-                         written_, e.t_ns, last_t_ns_);
-    }
-    if (e.x > kMaxCoordinate || e.y > kMaxCoordinate || e.p > 1 ||
-        (resolution_.known() && !resolution_.contains(e))) {
-      return fmt::format("{}: event #{}: x {} y {} p {} outside the resolution {}x{}", out_.name(),
-                         written_, e.x, e.y, e.p, resolution_.width, resolution_.height);
-    }
-    return {};
+    return check_.problem(e);
   }
 
   BlockOutput out_;
-  Resolution resolution_;
-  int64_t last_t_ns_ = 0;
-  uint64_t written_ = 0;
+  WriteCheck check_;
 };
 
 }  // namespace

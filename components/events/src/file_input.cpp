@@ -136,4 +136,17 @@ void BlockOutput::close() {
   }
 }
 
+std::string WriteCheck::problem(const Event& e) const {
+  if (e.t_ns < last_t_ns_) {
+    return fmt::format("{}: event #{}: time {} ns goes backwards (previous {} ns)", name_, written_,
+                       e.t_ns, last_t_ns_);
+  }
+  if (e.x > max_coordinate_ || e.y > max_coordinate_ || e.p > 1 ||
+      (resolution_.known() && !resolution_.contains(e))) {
+    return fmt::format("{}: event #{}: x {} y {} p {} outside the resolution {}x{}", name_,
+                       written_, e.x, e.y, e.p, resolution_.width, resolution_.height);
+  }
+  return {};
+}
+
 }  // namespace evrace::events::detail

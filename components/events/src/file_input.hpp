@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "evrace/events/event.hpp"
@@ -86,6 +87,29 @@ class EventFilter {
   Resolution resolution_;
   ReadStats& stats_;
   int64_t last_t_ns_ = INT64_MIN;
+};
+
+// The checks every recording writer makes before an event goes out: time never goes backwards,
+// polarity is 0/1, x and y fit the format (max_coordinate) and the declared resolution, if known.
+// problem() is empty when the event can be written, else the message (file, event #, values);
+// accepted() records a written event.
+class WriteCheck {
+ public:
+  WriteCheck(std::string name, Resolution resolution, uint32_t max_coordinate = UINT16_MAX)
+      : name_(std::move(name)), resolution_(resolution), max_coordinate_(max_coordinate) {}
+  std::string problem(const Event& e) const;
+  void accepted(const Event& e) {
+    last_t_ns_ = e.t_ns;
+    ++written_;
+  }
+  uint64_t written() const { return written_; }
+
+ private:
+  std::string name_;
+  Resolution resolution_;
+  uint32_t max_coordinate_;
+  int64_t last_t_ns_ = 0;
+  uint64_t written_ = 0;
 };
 
 // Buffered binary/text output with error checking; close() flushes and reports failures.

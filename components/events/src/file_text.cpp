@@ -203,7 +203,7 @@ class TextReader final : public EventReader {
 class TextWriter final : public EventWriter {
  public:
   TextWriter(const std::filesystem::path& path, Resolution resolution)
-      : out_(path), resolution_(resolution) {}
+      : out_(path), check_(out_.name(), resolution) {}
 
   ~TextWriter() override {
     try {
@@ -243,8 +243,7 @@ class TextWriter final : public EventWriter {
         *p++ = ' ';
         *p++ = static_cast<char>('0' + e.p);
         *p++ = '\n';
-        last_t_ns_ = e.t_ns;
-        ++written_;
+        check_.accepted(e);
       }
       out_.drop_tail(slice.size() * kMaxLineBytes - static_cast<size_t>(p - start));
       out_.flush_if_full();
@@ -256,22 +255,14 @@ class TextWriter final : public EventWriter {
  private:
   // Empty when the event can be written, else the error message.
   std::string check(const Event& e) const {
-    if (e.t_ns < 0) return fmt::format("{}: event #{}: negative time {} ns", out_.name(), written_, e.t_ns);
-    if (e.t_ns < last_t_ns_) {
-      return fmt::format("{}: event #{}: time {} ns goes backwards (previous {} ns)", out_.name(),
-                         written_, e.t_ns, last_t_ns_);
+    if (e.t_ns < 0) {
+      return fmt::format("{}: event #{}: negative time {} ns", out_.name(), check_.written(), e.t_ns);
     }
-    if (e.p > 1 || (resolution_.known() && !resolution_.contains(e))) {
-      return fmt::format("{}: event #{}: x {} y {} p {} outside the resolution {}x{}", out_.name(),
-                         written_, e.x, e.y, e.p, resolution_.width, resolution_.height);
-    }
-    return {};
+    return check_.problem(e);
   }
 
   BlockOutput out_;
-  Resolution resolution_;
-  int64_t last_t_ns_ = 0;
-  uint64_t written_ = 0;
+  WriteCheck check_;
 };
 
 }  // namespace

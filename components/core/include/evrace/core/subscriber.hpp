@@ -3,7 +3,8 @@
 // keep the callback tiny (copy or move the data out, e.g. into a LatestSlot, and return). The
 // callback gets the listener's reusable sample by reference and may move or swap from it.
 // QoS comes from the XML like Publisher's: the data_reader profile named after the topic, else
-// `fallback_profile`.
+// `fallback_profile`. A callback taking (Msg&, const SampleMeta&) also gets the sample's DDS
+// source and reception timestamps (transport-only latency).
 
 #include <atomic>
 #include <chrono>
@@ -18,6 +19,7 @@
 #include <string_view>
 
 #include "evrace/core/participant.hpp"
+#include "evrace/core/sample_meta.hpp"
 
 namespace evrace::core {
 
@@ -38,6 +40,10 @@ class CountingReaderListener : public eprosima::fastdds::dds::DataReaderListener
   std::atomic<std::uint64_t> incompatible_qos{0};
   std::string ros_name;  // for the warning logged on incompatible QoS
 };
+
+// The stamps of a taken sample; a reception time the middleware left unset (0) is read from the
+// system clock now, in the listener, which is as close as we can get.
+SampleMeta sample_meta(const eprosima::fastdds::dds::SampleInfo& info);
 
 // Non-template half of Subscriber: creates/deletes the DataReader (subscriber.cpp).
 struct ReaderEndpoint {
@@ -63,8 +69,16 @@ class Subscriber {
  public:
   using Msg = typename PubSubT::type;
   using Callback = std::function<void(Msg&)>;
+  using MetaCallback = std::function<void(Msg&, const SampleMeta&)>;
 
   Subscriber(Participant& participant, std::string_view topic, Callback callback,
+             std::string_view fallback_profile = profiles::default_reader,
+             QosLookup lookup = QosLookup::topic_then_fallback)
+      : Subscriber(participant, topic,
+                   MetaCallback([cb = std::move(callback)](Msg& m, const SampleMeta&) { cb(m); }),
+                   fallback_profile, lookup) {}
+
+  Subscriber(Participant& participant, std::string_view topic, MetaCallback callback,
              std::string_view fallback_profile = profiles::default_reader,
              QosLookup lookup = QosLookup::topic_then_fallback)
       : listener_(std::make_unique<Listener>(std::move(callback))),
@@ -88,20 +102,20 @@ class Subscriber {
  private:
   class Listener : public detail::CountingReaderListener {
    public:
-    explicit Listener(Callback cb) : callback_(std::move(cb)) {}
+    explicit Listener(MetaCallback cb) : callback_(std::move(cb)) {}
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
       eprosima::fastdds::dds::SampleInfo info;
       // One sample object reused: its buffers (e.g. EventPacket.events) keep their capacity.
       while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         received.fetch_add(1, std::memory_order_relaxed);
-        callback_(sample_);
+        callback_(sample_, detail::sample_meta(info));
       }
     }
     std::atomic<std::uint64_t> received{0};
 
    private:
-    Callback callback_;
+    MetaCallback callback_;
     Msg sample_;
   };
 
