@@ -4,7 +4,7 @@ file(GLOB EVRACE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ben
 foreach(src ${EVRACE_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE evrace_events evrace_nn evrace_bag benchmark::benchmark_main)
+  target_link_libraries(${name} PRIVATE evrace_events evrace_nn evrace_bag evrace_sim benchmark::benchmark_main)
   target_compile_definitions(${name} PRIVATE EVRACE_SHARED_DATA_DIR="${EVRACE_SHARED_DATA_DIR}")
   evrace_warnings(${name})
 endforeach()

@@ -1,0 +1,86 @@
+// Simulator speed at 240 x 180: simulated seconds per wall second (counter "x_real_time"), for the
+// default configuration (random path, 4 gates, full noise model) and the spin test, plus the
+// renderer and the event model alone.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "evrace/sim/simulator.hpp"
+
+namespace {
+
+using evrace::sim::SimConfig;
+using evrace::sim::Simulator;
+using evrace::sim::TrajectoryKind;
+
+void run_sim(benchmark::State& state, SimConfig config) {
+  Simulator sim(config);
+  std::vector<evrace::events::Event> ev;
+  std::vector<evrace::events::Box> boxes;
+  const int64_t chunk_ns = 100'000'000;  // 0.1 s simulated per iteration
+  int64_t t = 0;
+  uint64_t events = 0;
+  for (auto _ : state) {
+    ev.clear();
+    boxes.clear();
+    t += chunk_ns;
+    sim.run_until(t, ev, boxes);
+    events += ev.size();
+  }
+  const double sim_s = static_cast<double>(t) * 1e-9;
+  state.counters["x_real_time"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  state.counters["ev_per_sim_s"] = static_cast<double>(events) / sim_s;
+  state.counters["samples_per_sim_s"] = static_cast<double>(sim.stats().samples) / sim_s;
+  state.counters["render_share"] =
+      sim.stats().render_s / (sim.stats().render_s + sim.stats().events_s);
+}
+
+void BM_SimDefaultRandomPath(benchmark::State& state) { run_sim(state, SimConfig{}); }
+BENCHMARK(BM_SimDefaultRandomPath)->Unit(benchmark::kMillisecond)->Iterations(30);
+
+void BM_SimSpin(benchmark::State& state) {
+  SimConfig c;
+  c.trajectory.kind = TrajectoryKind::Spin;
+  c.trajectory.spin_rate_radps = static_cast<double>(state.range(0)) * 0.5;
+  run_sim(state, c);
+}
+BENCHMARK(BM_SimSpin)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+void BM_RenderFrame(benchmark::State& state) {
+  SimConfig c;
+  c.render.aa_grid = static_cast<int>(state.range(0));
+  const auto scene = evrace::sim::build_scene(c.scene, 1);
+  evrace::sim::Renderer r(evrace::sim::build_camera(c.camera), c.render);
+  evrace::sim::Frame f;
+  const auto pose = evrace::sim::pose_from_ypr({2, 3, 1.5}, 0.3, 0, 0);
+  double t = 0;
+  for (auto _ : state) {
+    r.render(scene, pose, t, f);
+    t += 1e-3;
+    benchmark::DoNotOptimize(f.intensity.data());
+  }
+}
+BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(3)->Unit(benchmark::kMicrosecond);  // aa_grid
+
+void BM_EventModelStep(benchmark::State& state) {
+  const SimConfig c;
+  evrace::sim::EventModel m(240, 180, c.events, 1);
+  std::vector<float> a(240 * 180), b(240 * 180);
+  for (size_t i = 0; i < a.size(); ++i) {
+    a[i] = 40.0f + static_cast<float>(i % 240);
+    b[i] = a[i] * 1.05f;
+  }
+  m.reset(a.data(), 0);
+  std::vector<evrace::events::Event> out;
+  int64_t t = 0;
+  bool flip = false;
+  for (auto _ : state) {
+    out.clear();
+    t += 1'000'000;
+    m.step(flip ? a.data() : b.data(), t, out);
+    flip = !flip;
+  }
+}
+BENCHMARK(BM_EventModelStep)->Unit(benchmark::kMicrosecond);
+
+}  // namespace

@@ -1,0 +1,23 @@
+# evrace_sim: event-camera simulator (scene, CPU renderer, labels, trajectories, event model).
+# Plain library: Eigen + evrace_events; no DDS. The YAML loader (evrace_sim_params) is a separate
+# target because it needs evrace_core's ParamFile, which pulls in the DDS message types.
+add_library(evrace_sim STATIC
+  src/pose.cpp
+  src/camera.cpp
+  src/texture.cpp
+  src/scene.cpp
+  src/renderer.cpp
+  src/labels.cpp
+  src/trajectory.cpp
+  src/event_model.cpp
+  src/simulator.cpp)
+target_include_directories(evrace_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(evrace_sim PUBLIC evrace_events Eigen3::Eigen fmt::fmt)
+evrace_warnings(evrace_sim)
+# The per-pixel loops (renderer, event model) are written to vectorise; -O2 of RelWithDebInfo
+# does not vectorise them with GCC 12.
+target_compile_options(evrace_sim PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
+
+add_library(evrace_sim_params STATIC src/sim_params.cpp)
+target_link_libraries(evrace_sim_params PUBLIC evrace_sim evrace_core)
+evrace_warnings(evrace_sim_params)

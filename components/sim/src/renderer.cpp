@@ -1,0 +1,267 @@
+#include "evrace/sim/renderer.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace evrace::sim {
+
+namespace {
+
+// Keeps the part of a convex polygon (camera frame) in front of the near plane.
+std::vector<Eigen::Vector3d> clip_near(const std::vector<Eigen::Vector3d>& poly, double near) {
+  std::vector<Eigen::Vector3d> out;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector3d& a = poly[i];
+    const Eigen::Vector3d& b = poly[(i + 1) % poly.size()];
+    const bool ina = a.z() >= near;
+    const bool inb = b.z() >= near;
+    if (ina) out.push_back(a);
+    if (ina != inb) out.push_back(a + (b - a) * ((near - a.z()) / (b.z() - a.z())));
+  }
+  return out;
+}
+
+// Narrows [xa, xb] to the pixel centres of row py that the convex outline can cover (one pixel of
+// slack each side: the hit test decides exactly).
+void row_span(const Renderer::QuadForms& f, float py, int& xa, int& xb) {
+  if (f.corners < 3) return;
+  float lo = std::numeric_limits<float>::max(), hi = -lo;
+  for (int k = 0; k < f.corners; ++k) {
+    const int j = (k + 1) % f.corners;
+    const float ya = f.corner_y[k], yb = f.corner_y[j];
+    if ((py < ya && py < yb) || (py > ya && py > yb)) continue;
+    float x;
+    if (ya == yb) {
+      lo = std::min({lo, f.corner_x[k], f.corner_x[j]});
+      hi = std::max({hi, f.corner_x[k], f.corner_x[j]});
+      continue;
+    }
+    x = f.corner_x[k] + (f.corner_x[j] - f.corner_x[k]) * (py - ya) / (yb - ya);
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  if (lo > hi) {
+    xb = xa - 1;
+    return;
+  }
+  xa = std::max(xa, static_cast<int>(std::floor(lo - 0.5f)) - 1);
+  xb = std::min(xb, static_cast<int>(std::floor(hi - 0.5f)) + 2);
+}
+
+}  // namespace
+
+Renderer::Renderer(const PinholeCamera& camera, const RenderConfig& config)
+    : camera_(camera), config_(config) {
+  if (config.aa_grid < 1 || config.aa_grid > 8) {
+    throw std::invalid_argument(fmt::format("render aa_grid {} is not in 1..8", config.aa_grid));
+  }
+  const size_t n = static_cast<size_t>(camera.width) * camera.height;
+  depth_.resize(n);
+  edge_.resize(n);
+}
+
+void Renderer::setup_quads(const Scene& scene, const CameraPose& cam) {
+  forms_.resize(scene.quads.size());
+  const double ifx = 1.0 / camera_.fx, ify = 1.0 / camera_.fy;
+  // Linear form G . d of the ray d = ((x - cx)/fx, (y - cy)/fy, 1) through pixel position (x, y).
+  auto form = [&](const Eigen::Vector3d& g, float& fx_, float& fy_, float& f0) {
+    fx_ = static_cast<float>(g.x() * ifx);
+    fy_ = static_cast<float>(g.y() * ify);
+    f0 = static_cast<float>(g.z() - g.x() * camera_.cx * ifx - g.y() * camera_.cy * ify);
+  };
+  for (size_t q = 0; q < scene.quads.size(); ++q) {
+    const Quad& quad = scene.quads[q];
+    QuadForms& f = forms_[q];
+    f.x0 = 1;
+    f.x1 = 0;
+    const Eigen::Vector3d c = cam.to_camera(quad.corner);
+    const Eigen::Vector3d u = cam.rotation.transpose() * quad.edge_u;
+    const Eigen::Vector3d v = cam.rotation.transpose() * quad.edge_v;
+    const Eigen::Vector3d n = u.cross(v);
+    const double nc = n.dot(c);
+    const double nn = n.squaredNorm();
+    if (std::fabs(nc) < 1e-9 * std::sqrt(nn) || nn == 0) continue;  // seen edge-on
+    // Surface coordinate s of the ray's hit: ((P - C) x V) . N / |N|^2 with P = d (N.C)/(N.d).
+    const Eigen::Vector3d as = v.cross(n);
+    const Eigen::Vector3d ar = n.cross(u);
+    const double ulen = u.norm(), vlen = v.norm();
+    const Eigen::Vector3d su = (nc * as - c.dot(as) * n) * (ulen / nn);
+    const Eigen::Vector3d sv = (nc * ar - c.dot(ar) * n) * (vlen / nn);
+    const double sign = nc < 0 ? -1.0 : 1.0;  // u = U / W is unchanged by a common sign
+    form(sign * n, f.wx, f.wy, f.w0);
+    form(sign * su, f.ux, f.uy, f.u0);
+    form(sign * sv, f.vx, f.vy, f.v0);
+    form(n / nc, f.idx, f.idy, f.id0);
+    f.depth_num = static_cast<float>(sign * nc);
+    f.u_len = static_cast<float>(ulen);
+    f.v_len = static_cast<float>(vlen);
+    const auto poly = clip_near({c, c + u, c + u + v, c + v}, camera_.near_m);
+    if (poly.size() < 3) continue;
+    double minx = std::numeric_limits<double>::max(), maxx = -minx, miny = minx, maxy = -minx;
+    f.corners = 0;
+    for (const auto& p : poly) {
+      const double px = camera_.fx * p.x() / p.z() + camera_.cx;
+      const double py = camera_.fy * p.y() / p.z() + camera_.cy;
+      if (f.corners < 5) {
+        f.corner_x[f.corners] = static_cast<float>(px);
+        f.corner_y[f.corners] = static_cast<float>(py);
+        ++f.corners;
+      }
+      minx = std::min(minx, px);
+      maxx = std::max(maxx, px);
+      miny = std::min(miny, py);
+      maxy = std::max(maxy, py);
+    }
+    const double w = camera_.width, h = camera_.height;
+    if (maxx < 0 || maxy < 0 || minx > w || miny > h) continue;
+    f.x0 = static_cast<int>(std::max(0.0, std::ceil(minx - 0.5)));
+    f.x1 = static_cast<int>(std::min(w - 1, std::floor(maxx - 0.5)));
+    f.y0 = static_cast<int>(std::max(0.0, std::ceil(miny - 0.5)));
+    f.y1 = static_cast<int>(std::min(h - 1, std::floor(maxy - 0.5)));
+  }
+}
+
+float Renderer::shade_at(const Scene& scene, int q, float x, float y, float scale) const {
+  const QuadForms& f = forms_[static_cast<size_t>(q)];
+  const Quad& quad = scene.quads[static_cast<size_t>(q)];
+  const float inv = 1.0f / (f.wx * x + f.wy * y + f.w0);
+  const float u = (f.ux * x + f.uy * y + f.u0) * inv;
+  const float v = (f.vx * x + f.vy * y + f.v0) * inv;
+  // Extent of the pixel's footprint along u and v: |du/dx| + |du/dy| (derivative of a ratio).
+  const float fu = (std::fabs((f.ux - u * f.wx) * inv) + std::fabs((f.uy - u * f.wy) * inv)) * scale;
+  const float fv = (std::fabs((f.vx - v * f.wx) * inv) + std::fabs((f.vy - v * f.wy) * inv)) * scale;
+  const float albedo = scene.textures[static_cast<size_t>(quad.texture)].sample(u, v, fu, fv);
+  return albedo * quad.shade * light_;
+}
+
+void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& out) {
+  if (scene.quads.size() > 32000) {
+    throw std::invalid_argument(fmt::format("scene has {} quads (at most 32000)", scene.quads.size()));
+  }
+  const int W = static_cast<int>(camera_.width), H = static_cast<int>(camera_.height);
+  const size_t npix = static_cast<size_t>(W) * static_cast<size_t>(H);
+  out.width = camera_.width;
+  out.height = camera_.height;
+  out.intensity.assign(npix, 0.0f);
+  out.quad.assign(npix, -1);
+  out.gate_drawn.assign(scene.gates.size(), 0);
+  out.gate_visible.assign(scene.gates.size(), 0);
+  std::fill(depth_.begin(), depth_.end(), 0.0f);
+  light_ = static_cast<float>(scene.white_dn * scene.lights.factor(t_s));
+  setup_quads(scene, camera_pose(pose, config_.camera_uptilt_rad));
+  const float near = static_cast<float>(camera_.near_m);
+
+  // 1. Visibility at pixel centres (inverse depth buffer: larger is nearer).
+  const float max_id = 1.0f / near;
+  for (size_t q = 0; q < forms_.size(); ++q) {
+    const QuadForms& f = forms_[q];
+    const int gate = scene.quads[q].gate;
+    int32_t drawn = 0;
+    for (int y = f.y0; y <= f.y1 && f.x0 <= f.x1; ++y) {
+      const float py = static_cast<float>(y) + 0.5f;
+      const size_t row = static_cast<size_t>(y) * static_cast<size_t>(W);
+      float* depth = depth_.data() + row;
+      int16_t* ids = out.quad.data() + row;
+      int xa = f.x0, xb = f.x1;
+      row_span(f, py, xa, xb);
+      for (int x = xa; x <= xb; ++x) {
+        const float id = f.hit(static_cast<float>(x) + 0.5f, py, max_id);
+        drawn += id > 0 ? 1 : 0;
+        if (id > depth[x]) {
+          depth[x] = id;
+          ids[x] = static_cast<int16_t>(q);
+        }
+      }
+    }
+    if (gate >= 0) out.gate_drawn[static_cast<size_t>(gate)] += drawn;
+  }
+
+  // 2. Shading once per pixel; gate visibility counts.
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
+      const int q = out.quad[i];
+      if (q < 0) continue;
+      out.intensity[i] =
+          shade_at(scene, q, static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, 1.0f);
+      const int gate = scene.quads[static_cast<size_t>(q)].gate;
+      if (gate >= 0) ++out.gate_visible[static_cast<size_t>(gate)];
+    }
+  }
+
+  // 3. Coverage anti-aliasing where the visible quad changes between neighbours.
+  const int n = config_.aa_grid;
+  if (n <= 1) return;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
+      const int16_t q = out.quad[i];
+      edge_[i] = (x > 0 && out.quad[i - 1] != q) || (x + 1 < W && out.quad[i + 1] != q) ||
+                 (y > 0 && out.quad[i - static_cast<size_t>(W)] != q) ||
+                 (y + 1 < H && out.quad[i + static_cast<size_t>(W)] != q);
+    }
+  }
+  const float step = 1.0f / static_cast<float>(n);
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
+      if (!edge_[i]) continue;
+      std::array<int, 9> cand{};
+      std::array<int, 9> cover{};
+      int ncand = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= W || yy >= H) continue;
+          const int q = out.quad[static_cast<size_t>(yy) * static_cast<size_t>(W) +
+                                 static_cast<size_t>(xx)];
+          if (q < 0 || std::find(cand.begin(), cand.begin() + ncand, q) != cand.begin() + ncand) {
+            continue;
+          }
+          cand[static_cast<size_t>(ncand++)] = q;
+        }
+      }
+      int hits = 0;
+      for (int sy = 0; sy < n; ++sy) {
+        for (int sx = 0; sx < n; ++sx) {
+          // "n-rooks" offsets: all n * n sub-samples have distinct x and distinct y, so an edge
+          // parallel to the pixel grid still passes n * n + 1 coverage levels.
+          const float px = static_cast<float>(x) +
+                           (static_cast<float>(sx) + (static_cast<float>(sy) + 0.5f) * step) * step;
+          const float py = static_cast<float>(y) +
+                           (static_cast<float>(sy) + (static_cast<float>(sx) + 0.5f) * step) * step;
+          int best = -1;
+          float best_id = 0;
+          for (int k = 0; k < ncand; ++k) {
+            const float id =
+                forms_[static_cast<size_t>(cand[static_cast<size_t>(k)])].hit(px, py, max_id);
+            if (id > best_id) {
+              best = k;
+              best_id = id;
+            }
+          }
+          if (best >= 0) {
+            ++cover[static_cast<size_t>(best)];
+            ++hits;
+          }
+        }
+      }
+      if (hits == 0) continue;
+      float sum = 0;
+      const float px = static_cast<float>(x) + 0.5f, py = static_cast<float>(y) + 0.5f;
+      for (int k = 0; k < ncand; ++k) {
+        if (cover[static_cast<size_t>(k)] == 0) continue;
+        sum += static_cast<float>(cover[static_cast<size_t>(k)]) *
+               shade_at(scene, cand[static_cast<size_t>(k)], px, py, 1.0f);
+      }
+      out.intensity[i] = sum / static_cast<float>(hits);
+    }
+  }
+}
+
+}  // namespace evrace::sim

@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "evrace/events/boxes.hpp"
+#include "evrace/events/files.hpp"
+#include "evrace/sim/simulator.hpp"
+
+namespace evrace::sim {
+namespace {
+
+SimConfig spin_config() {
+  SimConfig c;
+  c.trajectory.kind = TrajectoryKind::Spin;
+  c.trajectory.spin_rate_radps = 1.5;
+  c.seed = 21;
+  return c;
+}
+
+TEST(Simulator, GivenSpinWhenRunThenOrderedEventsAndBoxesAtTheLabelRate) {
+  Simulator sim(spin_config());
+  std::vector<events::Event> ev;
+  std::vector<events::Box> boxes;
+  sim.run_until(100'000'000, ev, boxes);  // first chunk: 0.1 s
+  sim.run_until(200'000'000, ev, boxes);  // continues
+  EXPECT_EQ(sim.time_ns(), 200'000'000);
+  EXPECT_EQ(sim.stats().labels, 21u);  // ticks 0, 10, ..., 200 ms
+  ASSERT_GT(ev.size(), 10'000u);
+  EXPECT_TRUE(std::is_sorted(ev.begin(), ev.end(), [](const auto& a, const auto& b) {
+    return a.t_ns < b.t_ns;
+  }));
+  EXPECT_GT(ev.front().t_ns, 0);
+  EXPECT_LE(ev.back().t_ns, 200'000'000);
+  for (const auto& b : boxes) {
+    EXPECT_EQ(b.t_us % 10'000, 0u);
+    EXPECT_GE(b.x, 0);
+    EXPECT_LE(b.x + b.w, 240.0f + 1e-3f);
+    EXPECT_LE(b.y + b.h, 180.0f + 1e-3f);
+  }
+  // Adaptive sampling: between the label rate and the maximum rate.
+  EXPECT_GE(sim.stats().samples, 21u);
+  EXPECT_LE(sim.stats().samples, 1 + 2000 * 0.2 + 21);
+}
+
+TEST(Simulator, GivenSameSeedWhenRunTwiceThenIdenticalEventsAndBoxes) {
+  auto run = [](uint64_t seed) {
+    SimConfig c = spin_config();
+    c.seed = seed;
+    Simulator sim(c);
+    std::vector<events::Event> ev;
+    std::vector<events::Box> boxes;
+    sim.run_until(50'000'000, ev, boxes);
+    return std::make_pair(ev, boxes);
+  };
+  const auto a = run(3), b = run(3), c = run(4);
+  EXPECT_TRUE(a.first == b.first);
+  EXPECT_TRUE(a.second == b.second);
+  EXPECT_FALSE(a.first == c.first);
+}
+
+TEST(Simulator, GivenRandomPathWhenRecordingWrittenThenEvraceReadersReadItBack) {
+  SimConfig c;
+  c.seed = 5;
+  c.scene.gates_moved = true;
+  Simulator sim(c);
+  const auto dir = std::filesystem::temp_directory_path() / "evrace_test_sim_recording";
+  std::filesystem::create_directories(dir);
+  const auto stem = dir / "01-01-2026_00-00-00_1767225600_0.25";
+  const RecordingSummary s = write_recording(sim, stem, 0.3);
+  EXPECT_EQ(s.events_path.filename(), "01-01-2026_00-00-00_1767225600_0.25_td.dat");
+  EXPECT_EQ(s.boxes_path.filename(), "01-01-2026_00-00-00_1767225600_0.25_bbox.npy");
+
+  auto reader = events::open_reader(s.events_path);
+  EXPECT_EQ(reader->info().format, events::FileFormat::Dat);
+  EXPECT_EQ(reader->info().resolution, (events::Resolution{240, 180}));
+  std::vector<events::Event> chunk;
+  uint64_t n = 0;
+  while (reader->read(chunk, 100000)) n += chunk.size();
+  EXPECT_EQ(n, s.events);
+  EXPECT_GT(n, 0u);
+  const auto boxes = events::read_boxes(s.boxes_path);
+  EXPECT_EQ(boxes.size(), s.boxes);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Simulator, GivenBadConfigWhenBuiltThenErrorNamesTheParameter) {
+  SimConfig c;
+  c.sampling.max_rate_hz = 10;  // below min_rate_hz 100
+  try {
+    Simulator sim(c);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sampling.max_rate_hz = 10"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace evrace::sim
