@@ -1,16 +1,22 @@
 // Sparse CNN engine kernels at the paper network's sizes: submanifold 3x3 convolutions on a
 // gate-like 10,000-site input in the 191 x 255 plane, and at 11 x 15 with 128 -> 256 channels;
-// rulebook construction. Rates are counted as 2 * pairs * Cin * Cout FLOP per pass.
+// rulebook construction; the full recurrent detector per window (1 and 2 threads), the dense VGG
+// baseline on the same window, and a 15-lane training step. Rates are counted as 2 * pairs * Cin * Cout FLOP per pass.
 //
 //   cmake --build build --target bench_nn && ./build/benchmarks/bench_nn
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
+#include <string>
 #include <memory>
 #include <vector>
 
+#include "evrace/nn/allocator_tuning.hpp"
+#include "evrace/nn/models.hpp"
 #include "evrace/nn/random.hpp"
+#include "evrace/nn/yolo.hpp"
 #include "evrace/nn/submanifold_conv3x3.hpp"
 #include "evrace/nn/thread_pool.hpp"
 
@@ -124,5 +130,142 @@ void BM_RulebookDownsample(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RulebookDownsample)->Unit(benchmark::kMicrosecond);
+
+// A gate-like window as the model sees it: the rulebooks are rebuilt every window (the input's
+// active set is new), so the input set is re-created inside the timing. [off, on] counts 1-3.
+Tensor window_input(const ActiveSetPtr& proto, int lanes, Random& rng) {
+  std::vector<Site> sites;
+  for (int b = 0; b < lanes; ++b)
+    for (const Site& s : proto->sites()) sites.push_back({b, s.row, s.col});
+  Matrix v(static_cast<Eigen::Index>(sites.size()), 2);
+  for (Eigen::Index i = 0; i < v.size(); ++i) v.data()[i] = static_cast<float>(1 + static_cast<int>(rng.uniform() * 3));
+  return make_sparse(ActiveSet::create(191, 255, lanes, std::move(sites)), std::move(v));
+}
+
+// Full recurrent detector (paper sizes), inference: one window per iteration, the GRU state
+// carried across iterations. Args: active sites, threads.
+void BM_RecurrentDetectorWindow(benchmark::State& state) {
+  const ActiveSetPtr proto = gate_like_sites(191, 255, static_cast<int>(state.range(0)), 1);
+  const int threads = static_cast<int>(state.range(1));
+  RecurrentDetector model;
+  model.initialize(1);
+  std::unique_ptr<ThreadPool> pool = threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr;
+  RunOptions run;
+  run.pool = pool.get();
+  Random rng(3);
+  const Tensor x = window_input(proto, 1, rng);
+  RecurrentState hidden;
+  for (auto _ : state) {
+    const Tensor input = make_sparse(ActiveSet::create(191, 255, 1, x.sites->sites()), x.values);
+    Tensor y = model.forward(input, hidden, run);
+    const auto boxes = decode(y.values.data(), y.values.cols(), YoloGeometry{});
+    benchmark::DoNotOptimize(boxes.data());
+  }
+  state.counters["sites"] = proto->size();
+}
+BENCHMARK(BM_RecurrentDetectorWindow)
+    ->ArgNames({"sites", "threads"})
+    ->Args({10000, 1})
+    ->Args({10000, 2})
+    ->Args({5000, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Where a window's time goes: each backbone layer, the GRU and the head timed separately
+// (milliseconds per window as counters named after the layers), with the active sites after
+// each stride-2 stage. One thread.
+void BM_RecurrentDetectorLayers(benchmark::State& state) {
+  const ActiveSetPtr proto = gate_like_sites(191, 255, 10000, 1);
+  RecurrentDetector model;
+  model.initialize(1);
+  RunOptions run;
+  Random rng(3);
+  const Tensor x = window_input(proto, 1, rng);
+  std::vector<std::pair<std::string, double>> seconds;
+  const auto timed = [&](size_t slot, const std::string& name, const auto& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto out = f();
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (seconds.size() <= slot) seconds.emplace_back(name, 0.0);
+    seconds[slot].second += dt;
+    return out;
+  };
+  RecurrentState hidden;
+  for (auto _ : state) {
+    size_t slot = 0;
+    Tensor t = timed(slot++, "input_set", [&] { return make_sparse(ActiveSet::create(191, 255, 1, x.sites->sites()), x.values); });
+    for (const auto& layer : model.backbone().layers()) {
+      t = timed(slot++, layer->name(), [&] { return layer->forward(t, run); });
+      if (layer->name().ends_with("pool") || layer->name() == "reduce.conv") state.counters["sites_" + layer->name()] = t.sites->size();
+    }
+    Tensor h = hidden.empty() ? model.gru().zero_state(t) : hidden.h;
+    h = timed(slot++, "gru", [&] { return model.gru().step(t, h, run); });
+    hidden.h = h;
+    Tensor y = timed(slot++, "head", [&] { return model.head().forward(h, run); });
+    benchmark::DoNotOptimize(y.values.data());
+  }
+  for (const auto& [name, total] : seconds) state.counters["ms_" + name] = 1e3 * total / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_RecurrentDetectorLayers)->Unit(benchmark::kMillisecond);
+
+// The dense VGG baseline (SPEC.md section 3) on the same window, densified. Args: threads
+// (the dense conv parallelises over samples only, so 1 window uses one thread).
+void BM_DenseVggWindow(benchmark::State& state) {
+  const ActiveSetPtr proto = gate_like_sites(191, 255, 10000, 1);
+  DenseVgg model;
+  model.initialize(1);
+  RunOptions run;
+  Random rng(3);
+  const Tensor x = window_input(proto, 1, rng);
+  Matrix dense = Matrix::Zero(1, 2 * 191 * 255);
+  for (int32_t i = 0; i < x.sites->size(); ++i) {
+    const Site& s = x.sites->sites()[i];
+    for (int c = 0; c < 2; ++c) dense(0, c * 191 * 255 + s.row * 255 + s.col) = x.values(i, c);
+  }
+  const Tensor input = make_dense(dense, 2, 191, 255);
+  for (auto _ : state) {
+    Tensor y = model.forward(input, run);
+    benchmark::DoNotOptimize(y.values.data());
+  }
+}
+BENCHMARK(BM_DenseVggWindow)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// Training: 15 lanes, forward + YOLO loss + backward of one recurrent step, no optimiser step.
+// Args: threads. Reports windows (lanes) per second.
+void BM_RecurrentDetectorTrainStep(benchmark::State& state) {
+  const int lanes = 15;
+  const ActiveSetPtr proto = gate_like_sites(191, 255, 10000, 1);
+  const int threads = static_cast<int>(state.range(0));
+  RecurrentDetector model;
+  model.initialize(1);
+  std::unique_ptr<ThreadPool> pool = threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr;
+  RunOptions run;
+  run.pool = pool.get();
+  run.training = run.record = true;
+  Random rng(3);
+  const Tensor x = window_input(proto, lanes, rng);
+  const std::vector<std::vector<Box>> truth(lanes, std::vector<Box>{{40, 60, 90, 90}});
+  for (auto _ : state) {
+    RecurrentState hidden;
+    const Tensor y = model.forward(x, hidden, run);
+    const YoloLoss l = yolo_loss(y.values.cast<double>(), truth, YoloGeometry{});
+    model.backward({make_dense(l.gradient.cast<float>(), 385, 1, 1)}, run);
+  }
+  state.counters["windows_per_s"] = benchmark::Counter(lanes, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_RecurrentDetectorTrainStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// The window again after tune_allocator_for_inference() (what a node main would call). Registered
+// last because the setting is process-wide and stays for the rest of the run.
+void BM_RecurrentDetectorWindowTunedMalloc(benchmark::State& state) {
+  if (!tune_allocator_for_inference()) state.SkipWithError("allocator tuning not supported");
+  BM_RecurrentDetectorWindow(state);
+}
+BENCHMARK(BM_RecurrentDetectorWindowTunedMalloc)
+    ->ArgNames({"sites", "threads"})
+    ->Args({10000, 1})
+    ->Args({10000, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "dense_reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -198,6 +199,90 @@ std::vector<std::vector<double>> linear(const std::vector<std::vector<double>>& 
     y.push_back(out);
   }
   return y;
+}
+
+}  // namespace evrace::nn::reference
+
+namespace evrace::nn::reference {
+
+Plane from_dense(const Tensor& t) {
+  Plane p(static_cast<int>(t.values.rows()), t.channels, t.rows, t.cols);
+  std::fill(p.mask.begin(), p.mask.end(), uint8_t{1});
+  for (int b = 0; b < p.batch; ++b)
+    for (int c = 0; c < p.channels; ++c)
+      for (int r = 0; r < p.rows; ++r)
+        for (int col = 0; col < p.cols; ++col)
+          p.at(b, c, r, col) = t.values(b, (static_cast<Eigen::Index>(c) * p.rows + r) * p.cols + col);
+  return p;
+}
+
+Plane dense_conv3x3(const Plane& in, const ConvWeight& w, int stride, int pad) {
+  const int out_rows = (in.rows + 2 * pad - 3) / stride + 1;
+  const int out_cols = (in.cols + 2 * pad - 3) / stride + 1;
+  Plane out(in.batch, w.out_channels, out_rows, out_cols);
+  std::fill(out.mask.begin(), out.mask.end(), uint8_t{1});
+  for (int b = 0; b < in.batch; ++b)
+    for (int o = 0; o < w.out_channels; ++o)
+      for (int r = 0; r < out_rows; ++r)
+        for (int c = 0; c < out_cols; ++c) {
+          double sum = w.bias.empty() ? 0.0 : w.bias[o];
+          for (int kr = 0; kr < 3; ++kr)
+            for (int kc = 0; kc < 3; ++kc) {
+              const int rr = stride * r + kr - pad, cc = stride * c + kc - pad;
+              if (rr < 0 || rr >= in.rows || cc < 0 || cc >= in.cols) continue;
+              for (int i = 0; i < w.in_channels; ++i) sum += w.at(3 * kr + kc, i, o) * in.at(b, i, rr, cc);
+            }
+          out.at(b, o, r, c) = sum;
+        }
+  return out;
+}
+
+Plane dense_max_pool3x3s2(const Plane& in) {
+  const int out_rows = (in.rows - 3) / 2 + 1, out_cols = (in.cols - 3) / 2 + 1;
+  Plane out(in.batch, in.channels, out_rows, out_cols);
+  std::fill(out.mask.begin(), out.mask.end(), uint8_t{1});
+  for (int b = 0; b < in.batch; ++b)
+    for (int ch = 0; ch < in.channels; ++ch)
+      for (int r = 0; r < out_rows; ++r)
+        for (int c = 0; c < out_cols; ++c) {
+          double best = in.at(b, ch, 2 * r, 2 * c);
+          for (int kr = 0; kr < 3; ++kr)
+            for (int kc = 0; kc < 3; ++kc) best = std::max(best, in.at(b, ch, 2 * r + kr, 2 * c + kc));
+          out.at(b, ch, r, c) = best;
+        }
+  return out;
+}
+
+Plane conv_gru(const Plane& x, const Plane& h, const GruWeights& w) {
+  const int cx = x.channels, ch = h.channels;
+  Plane xh(x.batch, cx + ch, x.rows, x.cols);
+  for (size_t i = 0; i < xh.mask.size(); ++i) xh.mask[i] = x.mask[i] | h.mask[i];
+  for (int b = 0; b < x.batch; ++b)
+    for (int r = 0; r < x.rows; ++r)
+      for (int c = 0; c < x.cols; ++c) {
+        for (int k = 0; k < cx; ++k) xh.at(b, k, r, c) = x.active(b, r, c) ? x.at(b, k, r, c) : 0.0;
+        for (int k = 0; k < ch; ++k) xh.at(b, cx + k, r, c) = h.active(b, r, c) ? h.at(b, k, r, c) : 0.0;
+      }
+  const Plane zp = submanifold_conv3x3(xh, w.z);
+  const Plane rp = submanifold_conv3x3(xh, w.r);
+  Plane xrh = xh;
+  const auto sig = [](double v) { return 1.0 / (1.0 + std::exp(-v)); };
+  for (int b = 0; b < x.batch; ++b)
+    for (int r = 0; r < x.rows; ++r)
+      for (int c = 0; c < x.cols; ++c)
+        for (int k = 0; k < ch; ++k) xrh.at(b, cx + k, r, c) *= sig(rp.at(b, k, r, c));
+  const Plane cp = submanifold_conv3x3(xrh, w.c);
+  Plane out(x.batch, ch, x.rows, x.cols);
+  out.mask = xh.mask;
+  for (int b = 0; b < x.batch; ++b)
+    for (int r = 0; r < x.rows; ++r)
+      for (int c = 0; c < x.cols; ++c)
+        if (out.active(b, r, c))
+          for (int k = 0; k < ch; ++k) {
+            const double z = sig(zp.at(b, k, r, c));
+            out.at(b, k, r, c) = (1.0 - z) * xh.at(b, cx + k, r, c) + z * std::tanh(cp.at(b, k, r, c));
+          }
+  return out;
 }
 
 }  // namespace evrace::nn::reference

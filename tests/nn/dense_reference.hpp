@@ -62,4 +62,16 @@ std::vector<std::vector<double>> linear(const std::vector<std::vector<double>>& 
                                         const std::vector<double>& weight,
                                         const std::vector<double>& bias, int out_features);
 
+// Dense baseline layers: every position active. geometry: stride 1 + zero padding 1, or stride 2
+// without padding; offset k = 3*kr + kc reads input (stride*r + kr - pad, stride*c + kc - pad).
+Plane from_dense(const Tensor& t);  // all positions active
+Plane dense_conv3x3(const Plane& in, const ConvWeight& w, int stride, int pad);
+Plane dense_max_pool3x3s2(const Plane& in);  // max over all 9 inputs
+
+// The ConvGRU of SPEC.md section 3 over the union of x's and h's masks (inactive = 0).
+struct GruWeights {
+  ConvWeight z, r, c;
+};
+Plane conv_gru(const Plane& x, const Plane& h, const GruWeights& w);
+
 }  // namespace evrace::nn::reference

@@ -217,3 +217,34 @@ TEST(StridedConv3x3, GivenPlaneSmallerThanKernel_WhenForward_ThenClearError) {
 
 }  // namespace
 }  // namespace evrace::nn
+
+namespace evrace::nn {
+namespace {
+
+// Planes above the dense-index limit (4 Mi positions) build their rulebooks through the hash
+// map; the small test planes above all take the dense-index path. Both must give the reference.
+TEST(Conv3x3Layers, GivenPlaneAboveTheDenseIndexLimit_WhenConvolved_ThenHashPathMatchesReference) {
+  Random rng(95);
+  std::vector<Site> sites;
+  for (int b = 0; b < 2; ++b)
+    for (int r = 1500; r < 1512; ++r)
+      for (int c = 700; c < 713; ++c)
+        if (rng.uniform() < 0.6) sites.push_back({b, r, c});
+  sites.push_back({1, 1999, 1099});
+  const ActiveSetPtr set = ActiveSet::create(2000, 1100, 2, std::move(sites));
+  const Tensor x = make_sparse(set, testing::random_matrix(rng, set->size(), 2));
+  SubmanifoldConv3x3 subm(2, 3, true);
+  StridedConv3x3 strided(2, 3, false);
+  subm.initialize(rng);
+  strided.initialize(rng);
+  subm.bias() = testing::random_matrix(rng, 1, 3, 0.5);
+  RunOptions run;
+  const reference::Plane in = reference::from_sparse(x);
+  expect_matches(reference::submanifold_conv3x3(in, reference::conv_weight(subm.weight(), &subm.bias(), 2)),
+                 subm.forward(x, run), 1e-5);
+  expect_matches(reference::strided_conv3x3(in, reference::conv_weight(strided.weight(), nullptr, 2)),
+                 strided.forward(x, run), 1e-5);
+}
+
+}  // namespace
+}  // namespace evrace::nn

@@ -17,9 +17,7 @@ using testing::expect_gradient;
 using testing::random_matrix;
 using testing::random_sparse;
 
-struct GruWeights {
-  reference::ConvWeight z, r, c;
-};
+using reference::GruWeights;
 
 GruWeights weights_of(ConvGRU& gru, int in_channels) {
   return {reference::conv_weight(gru.update_gate().weight(), &gru.update_gate().bias(), in_channels),
@@ -27,38 +25,9 @@ GruWeights weights_of(ConvGRU& gru, int in_channels) {
           reference::conv_weight(gru.candidate().weight(), &gru.candidate().bias(), in_channels)};
 }
 
-// SPEC.md section 3 written out densely over the union mask.
-reference::Plane reference_gru(const reference::Plane& x, const reference::Plane& h,
-                               const GruWeights& w) {
-  const int cx = x.channels, ch = h.channels;
-  reference::Plane xh(x.batch, cx + ch, x.rows, x.cols);
-  for (size_t i = 0; i < xh.mask.size(); ++i) xh.mask[i] = x.mask[i] | h.mask[i];
-  for (int b = 0; b < x.batch; ++b)
-    for (int r = 0; r < x.rows; ++r)
-      for (int c = 0; c < x.cols; ++c) {
-        for (int k = 0; k < cx; ++k) xh.at(b, k, r, c) = x.active(b, r, c) ? x.at(b, k, r, c) : 0.0;
-        for (int k = 0; k < ch; ++k) xh.at(b, cx + k, r, c) = h.active(b, r, c) ? h.at(b, k, r, c) : 0.0;
-      }
-  const reference::Plane zp = reference::submanifold_conv3x3(xh, w.z);
-  const reference::Plane rp = reference::submanifold_conv3x3(xh, w.r);
-  reference::Plane xrh = xh;
-  const auto sig = [](double v) { return 1.0 / (1.0 + std::exp(-v)); };
-  for (int b = 0; b < x.batch; ++b)
-    for (int r = 0; r < x.rows; ++r)
-      for (int c = 0; c < x.cols; ++c)
-        for (int k = 0; k < ch; ++k) xrh.at(b, cx + k, r, c) *= sig(rp.at(b, k, r, c));
-  const reference::Plane cp = reference::submanifold_conv3x3(xrh, w.c);
-  reference::Plane out(x.batch, ch, x.rows, x.cols);
-  out.mask = xh.mask;
-  for (int b = 0; b < x.batch; ++b)
-    for (int r = 0; r < x.rows; ++r)
-      for (int c = 0; c < x.cols; ++c)
-        if (out.active(b, r, c))
-          for (int k = 0; k < ch; ++k) {
-            const double z = sig(zp.at(b, k, r, c));
-            out.at(b, k, r, c) = (1.0 - z) * xh.at(b, cx + k, r, c) + z * std::tanh(cp.at(b, k, r, c));
-          }
-  return out;
+// SPEC.md section 3 written out densely over the union mask (dense_reference.cpp).
+reference::Plane reference_gru(const reference::Plane& x, const reference::Plane& h, const GruWeights& w) {
+  return reference::conv_gru(x, h, w);
 }
 
 void randomise_biases(ConvGRU& gru, Random& rng, int hidden) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -61,6 +62,42 @@ TEST(Determinism, GivenDifferentThreadCounts_WhenRun_ThenBitIdentical) {
     EXPECT_EQ(one.grad_w2, many.grad_w2) << threads << " threads";
     EXPECT_EQ(one.grad_w3, many.grad_w3) << threads << " threads";
   }
+}
+
+}  // namespace
+}  // namespace evrace::nn
+
+namespace evrace::nn {
+namespace {
+
+// Small plane, many channels: the kernels split by output-channel blocks as well as by sites.
+TEST(Determinism, GivenSmallPlaneWithManyChannels_WhenRunOnOneAndThreeThreads_ThenBitIdenticalAndMatchesReference) {
+  const auto run_once = [](int threads) {
+    Random rng(72);
+    const Tensor x = testing::random_sparse(rng, 1, 11, 15, 128, 0.8);
+    SubmanifoldConv3x3 conv(128, 192, true);
+    conv.initialize(rng);
+    conv.bias() = testing::random_matrix(rng, 1, 192, 0.5);
+    std::unique_ptr<ThreadPool> tp = threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr;
+    RunOptions run;
+    run.record = true;
+    run.pool = tp.get();
+    const Tensor y = conv.forward(x, run);
+    const reference::Plane want =
+        reference::submanifold_conv3x3(reference::from_sparse(x), reference::conv_weight(conv.weight(), &conv.bias(), 128));
+    testing::expect_matches(want, y, 1e-4);
+    const Matrix r = testing::random_matrix(rng, y.sites->size(), 192);
+    const Tensor g = conv.backward(make_sparse(y.sites, r), run);
+    // The convolution without bias is linear in x, so <r, y - b> = <grad_x, x> (adjoint identity).
+    const Matrix y0 = y.values.rowwise() - conv.bias().row(0);
+    const double lhs = (r.cast<double>().array() * y0.cast<double>().array()).sum();
+    const double rhs = (g.values.cast<double>().array() * x.values.cast<double>().array()).sum();
+    EXPECT_NEAR(lhs, rhs, 1e-3 * (1.0 + std::abs(lhs)));
+    return std::vector<Matrix>{y.values, g.values, conv.weight_grad()};
+  };
+  const auto one = run_once(1);
+  const auto three = run_once(3);
+  for (size_t i = 0; i < one.size(); ++i) EXPECT_EQ(one[i], three[i]) << "tensor " << i;
 }
 
 }  // namespace

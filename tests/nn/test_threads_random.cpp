@@ -66,3 +66,19 @@ TEST(Random, GivenUniform_WhenDrawing_ThenInUnitIntervalFromTheStandardEngine) {
 
 }  // namespace
 }  // namespace evrace::nn
+
+#include "evrace/nn/allocator_tuning.hpp"
+
+namespace evrace::nn {
+namespace {
+
+TEST(AllocatorTuning, GivenGlibc_WhenTuned_ThenAccepted) {
+#if defined(__GLIBC__)
+  EXPECT_TRUE(tune_allocator_for_inference());
+#else
+  EXPECT_FALSE(tune_allocator_for_inference());
+#endif
+}
+
+}  // namespace
+}  // namespace evrace::nn

@@ -19,25 +19,33 @@ void pair_range(const std::vector<int32_t>& sorted, int64_t lo, int64_t hi, size
 
 }  // namespace
 
+Eigen::Index channel_block(int site_tasks, Eigen::Index channels) {
+  return site_tasks < kFewSiteTasks && channels >= 2 * kChannelBlock ? kChannelBlock : channels;
+}
+
 void rulebook_conv_forward(const Rulebook& rules, const Matrix& in, const Matrix& weight,
                            const Matrix* bias, Matrix& out, ThreadPool* pool) {
   const Eigen::Index cin = in.cols();
   const Eigen::Index cout = weight.cols();
   out.resize(rules.n_out, cout);
-  const int tasks = chunk_count(rules.n_out, kSitesPerTask);
-  parallel_for(pool, tasks, [&](int task) {
-    const int64_t lo = task * kSitesPerTask;
+  const int site_tasks = chunk_count(rules.n_out, kSitesPerTask);
+  const Eigen::Index block = channel_block(site_tasks, cout);
+  const int channel_tasks = chunk_count(cout, block);
+  parallel_for(pool, site_tasks * channel_tasks, [&](int task) {
+    const int64_t lo = (task / channel_tasks) * kSitesPerTask;
     const int64_t hi = std::min<int64_t>(lo + kSitesPerTask, rules.n_out);
-    auto acc = out.middleRows(lo, hi - lo);
+    const Eigen::Index c0 = (task % channel_tasks) * block;
+    const Eigen::Index nc = std::min(block, cout - c0);
+    auto acc = out.block(lo, c0, hi - lo, nc);
     if (bias != nullptr) {
-      acc.rowwise() = bias->row(0);
+      acc.rowwise() = bias->row(0).segment(c0, nc);
     } else {
       acc.setZero();
     }
     // An output appears at most once per offset, so a chunk has at most kSitesPerTask pairs
     // per offset: one allocation per task.
     Matrix gathered(kSitesPerTask, cin);
-    Matrix product(kSitesPerTask, cout);
+    Matrix product(kSitesPerTask, nc);
     for (int k = 0; k < kKernelOffsets; ++k) {
       size_t first = 0, last = 0;
       pair_range(rules.out_idx[k], lo, hi, first, last);
@@ -46,7 +54,7 @@ void rulebook_conv_forward(const Rulebook& rules, const Matrix& in, const Matrix
       for (Eigen::Index j = 0; j < m; ++j) {
         gathered.row(j) = in.row(rules.in_idx[k][first + j]);
       }
-      product.topRows(m).noalias() = gathered.topRows(m) * weight.middleRows(k * cin, cin);
+      product.topRows(m).noalias() = gathered.topRows(m) * weight.block(k * cin, c0, cin, nc);
       for (Eigen::Index j = 0; j < m; ++j) {
         acc.row(rules.out_idx[k][first + j] - lo) += product.row(j);
       }
@@ -59,15 +67,19 @@ void rulebook_conv_backward_input(const Rulebook& rules, const Matrix& grad_out,
   const Eigen::Index cout = grad_out.cols();
   const Eigen::Index cin = weight.rows() / kKernelOffsets;
   grad_in.resize(rules.n_in, cin);
-  const int tasks = chunk_count(rules.n_in, kSitesPerTask);
-  parallel_for(pool, tasks, [&](int task) {
-    const int64_t lo = task * kSitesPerTask;
+  const int site_tasks = chunk_count(rules.n_in, kSitesPerTask);
+  const Eigen::Index block = channel_block(site_tasks, cin);
+  const int channel_tasks = chunk_count(cin, block);
+  parallel_for(pool, site_tasks * channel_tasks, [&](int task) {
+    const int64_t lo = (task / channel_tasks) * kSitesPerTask;
     const int64_t hi = std::min<int64_t>(lo + kSitesPerTask, rules.n_in);
-    auto acc = grad_in.middleRows(lo, hi - lo);
+    const Eigen::Index c0 = (task % channel_tasks) * block;
+    const Eigen::Index nc = std::min(block, cin - c0);
+    auto acc = grad_in.block(lo, c0, hi - lo, nc);
     acc.setZero();
     // An input appears at most once per offset (see the forward).
     Matrix gathered(kSitesPerTask, cout);
-    Matrix product(kSitesPerTask, cin);
+    Matrix product(kSitesPerTask, nc);
     for (int k = 0; k < kKernelOffsets; ++k) {
       size_t first = 0, last = 0;
       pair_range(rules.in_idx[k], lo, hi, first, last);
@@ -77,7 +89,7 @@ void rulebook_conv_backward_input(const Rulebook& rules, const Matrix& grad_out,
         gathered.row(j) = grad_out.row(rules.out_idx[k][first + j]);
       }
       product.topRows(m).noalias() =
-          gathered.topRows(m) * weight.middleRows(k * cin, cin).transpose();
+          gathered.topRows(m) * weight.block(k * cin + c0, 0, nc, cout).transpose();
       for (Eigen::Index j = 0; j < m; ++j) {
         acc.row(rules.in_idx[k][first + j] - lo) += product.row(j);
       }

@@ -6,6 +6,9 @@
 // Determinism: forward and input-gradient work is split into chunks of a fixed number of sites
 // (not a fixed number of chunks), each output row is summed in offset order 0..8, and the
 // weight gradient is one task per offset. So results do not depend on the thread count.
+// Small planes (fewer than kFewSiteTasks site chunks: blocks 4-5, the reduce conv and the GRU of
+// the paper network) are also split into fixed blocks of kChannelBlock output channels so a
+// second thread has work; the split depends on the shapes only, never on the thread count.
 
 #include "evrace/nn/rulebook.hpp"
 #include "evrace/nn/tensor.hpp"
@@ -14,6 +17,11 @@
 namespace evrace::nn::detail {
 
 inline constexpr int64_t kSitesPerTask = 256;
+inline constexpr int kFewSiteTasks = 4;
+inline constexpr Eigen::Index kChannelBlock = 64;
+
+// The channel block width for a kernel with `site_tasks` site chunks and `channels` outputs.
+Eigen::Index channel_block(int site_tasks, Eigen::Index channels);
 
 // out = bias (or 0) + sum_k gather(in, in_idx[k]) * W[k], scattered to out_idx[k].
 void rulebook_conv_forward(const Rulebook& rules, const Matrix& in, const Matrix& weight,
