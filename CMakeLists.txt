@@ -12,6 +12,13 @@ endif()
 option(EVRACE_BUILD_TESTS "Build the test suite" ON)
 option(EVRACE_BUILD_BENCHMARKS "Build Google Benchmark executables" ON)
 option(EVRACE_WERROR "Treat warnings as errors" OFF)
+# AVX2/FMA roughly halves the detector's per-window time (docs/PERFORMANCE.md). It must apply to
+# every target (Eigen's alignment differs between SSE2 and AVX objects), and it ties the binary to
+# x86-64 CPUs from about 2015 on, so it is opt-in.
+option(EVRACE_ARCH_X86_64_V3 "Build everything with -march=x86-64-v3 (AVX2, FMA)" OFF)
+if(EVRACE_ARCH_X86_64_V3)
+  add_compile_options(-march=x86-64-v3)
+endif()
 
 # Real recordings used by conformance tests (never copied into the repository).
 set(EVRACE_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
