@@ -11,6 +11,9 @@ void register_convert(CLI::App& app);    // cmd_convert.cpp
 void register_drive(CLI::App& app);      // cmd_drive.cpp
 void register_echo(CLI::App& app);       // cmd_echo.cpp: subscribe and print rate/latency
 void register_demo(CLI::App& app);       // cmd_demo.cpp: the README's main job
+void register_record(CLI::App& app);     // cmd_record.cpp: topics -> rosbag2 folder (MCAP)
+void register_play(CLI::App& app);       // cmd_play.cpp: bag -> topics
+void register_bag(CLI::App& app);        // cmd_bag.cpp: `evrace bag info | recover`
 void register_bench(CLI::App& app);      // cmd_bench.cpp: `evrace bench transport` (decode and file figures: benchmarks/)
 
 }  // namespace evrace::tools

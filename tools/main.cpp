@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   evrace::tools::register_convert(app);
   evrace::tools::register_drive(app);
   evrace::tools::register_echo(app);
+  evrace::tools::register_record(app);
+  evrace::tools::register_play(app);
+  evrace::tools::register_bag(app);
   evrace::tools::register_bench(app);
   try {
     app.parse(argc, argv);
