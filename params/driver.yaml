@@ -3,8 +3,12 @@
 # line (evrace drive --file F --afap, or -p key:=value). Unknown keys are errors.
 driver:
   ros__parameters:
-    source: synthetic          # synthetic (embedded gate stream) | file
-    file: ""                   # recording for source: file (.dat, .raw EVT 2.0/3.0, .txt)
+    source: synthetic          # synthetic (embedded gate stream) | file | bag (evrace drive only:
+                               # registered by the tool, it links the recorder)
+    file: ""                   # source file: recording (.dat, .raw EVT 2.0/3.0, .txt); source bag:
+                               # rosbag2 folder, .mcap or .db3
+    bag_topic: /event_camera/events  # source bag: EventPacket/EventArray topic played (ROS name,
+                               # leading /); "" = the bag's first event topic
     mode: real_time            # real_time | rate (speed factor below) | afap (as fast as possible)
     rate: 1.0                  # [x] playback speed factor for mode: rate, 0.001..1000
     loop: false                # restart at the end of the source, time continuing forward

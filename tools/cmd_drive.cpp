@@ -1,8 +1,9 @@
-// evrace drive: publish an event source (recording file or the embedded synthetic gate stream) as
-// event_camera_msgs/EventPacket over Fast DDS until the source ends or Ctrl-C.
+// evrace drive: publish an event source (recording file, bag, or the embedded synthetic gate stream)
+// as event_camera_msgs/EventPacket over Fast DDS until the source ends or Ctrl-C.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,9 +11,11 @@
 
 #include "commands.hpp"
 #include "evrace/core/clock.hpp"
+#include "evrace/core/params.hpp"
 #include "evrace/core/shutdown.hpp"
 #include "evrace/driver/driver_node.hpp"
 #include "evrace/driver/driver_params.hpp"
+#include "evrace/recorder/bag_source.hpp"
 
 namespace evrace::tools {
 
@@ -23,6 +26,8 @@ struct DriveOptions {
   std::vector<std::string> overrides;
   std::string file;
   std::string source;
+  std::string bag_topic;
+  bool bag_topic_set = false;
   double rate = 0;
   bool afap = false;
   bool loop = false;
@@ -43,9 +48,11 @@ std::vector<std::string> to_overrides(const DriveOptions& o) {
   std::vector<std::string> out = o.overrides;
   if (!o.source.empty()) out.push_back("source:=" + o.source);
   if (!o.file.empty()) {
-    out.push_back("source:=file");
+    // --file alone means a recording; with --source bag it names the bag.
+    if (o.source.empty()) out.push_back("source:=file");
     out.push_back("file:=" + driver::yaml_quote(o.file));
   }
+  if (o.bag_topic_set) out.push_back("bag_topic:=" + driver::yaml_quote(o.bag_topic));
   if (o.rate > 0) {
     out.push_back("mode:=rate");
     out.push_back(fmt::format("rate:={}", o.rate));
@@ -63,6 +70,7 @@ std::vector<std::string> to_overrides(const DriveOptions& o) {
 }
 
 void run_drive(const DriveOptions& o) {
+  recorder::register_bag_source();  // before loading: the loader accepts only available sources
   std::string params_file = o.params_file;
   if (params_file.empty() && std::filesystem::exists("params/driver.yaml")) {
     params_file = "params/driver.yaml";
@@ -146,8 +154,15 @@ void register_drive(CLI::App& app) {
   cmd->add_option("--params", options->params_file,
                   "Parameter file (ROS 2 layout, node 'driver'); default params/driver.yaml if present");
   cmd->add_option("-p,--param", options->overrides, "Override a parameter: key:=value (repeatable)");
-  cmd->add_option("--file", options->file, "Recording to play (.dat, .raw EVT 2.0/3.0, .txt)");
-  cmd->add_option("--source", options->source, "Event source")->check(CLI::IsMember({"synthetic", "file"}));
+  cmd->add_option("--file", options->file,
+                  "Recording to play (.dat, .raw EVT 2.0/3.0, .txt); with --source bag: the bag "
+                  "(rosbag2 folder, .mcap, .db3)");
+  cmd->add_option("--source", options->source, "Event source (default file with --file, else synthetic)")
+      ->check(CLI::IsMember({"synthetic", "file", "bag"}));
+  cmd->add_option("--bag-topic", options->bag_topic,
+                  "With --source bag: the EventPacket topic to play (default /event_camera/events; "
+                  "\"\" = the bag's first event topic)")
+      ->each([options](const std::string&) { options->bag_topic_set = true; });
   auto* rate = cmd->add_option("--rate", options->rate, "Playback speed factor (1 = real time)")
                    ->check(CLI::Range(0.001, 1000.0));
   cmd->add_flag("--afap", options->afap, "As fast as possible (no pacing)")->excludes(rate);

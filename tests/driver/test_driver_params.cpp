@@ -34,6 +34,8 @@ TEST(DriverParams, GivenTheShippedParamsFile_WhenLoaded_ThenItEqualsTheStructDef
       load_driver_params(std::string(EVRACE_SOURCE_DIR) + "/params/driver.yaml", {});
   const DriverParams defaults;
   EXPECT_EQ(loaded.source, defaults.source);
+  EXPECT_EQ(loaded.file, defaults.file);
+  EXPECT_EQ(loaded.bag_topic, defaults.bag_topic);
   EXPECT_EQ(loaded.mode, defaults.mode);
   EXPECT_EQ(loaded.period_us, defaults.period_us);
   EXPECT_EQ(loaded.events_per_packet, defaults.events_per_packet);

@@ -2,6 +2,7 @@
 # interop check against @mcap/core.
 add_executable(test_recorder
   test_bag_source.cpp
+  test_bag_drive_source.cpp
   test_player_dds.cpp
   test_recorder_dds.cpp
   test_recorder_params.cpp

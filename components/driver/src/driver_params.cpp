@@ -1,9 +1,10 @@
 #include "evrace/driver/driver_params.hpp"
 
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include "evrace/core/params.hpp"
 #include "evrace/driver/file_source.hpp"
+#include "evrace/driver/source_registry.hpp"
 
 namespace evrace::driver {
 
@@ -15,12 +16,22 @@ void fail(const core::ParamFile& file, const std::string& what) {
   throw core::ParamError(fmt::format("{}: {}", file.source(), what));
 }
 
+// "source = 'x' is not an available source (...)": what both the loader and make_source say.
+std::string unavailable_source(const std::string& name) {
+  const std::vector<std::string> registered = registered_sources();
+  return fmt::format("source = '{}' is not an available event source (built in: {}; registered: {})",
+                     name, fmt::join(builtin_sources(), ", "),
+                     registered.empty() ? std::string("none") : fmt::format("{}", fmt::join(registered, ", ")));
+}
+
 }  // namespace
 
 DriverParams load_driver_params(core::ParamFile& f) {
   DriverParams p;
-  f.get("source", p.source, {"synthetic", "file"});
+  // Any name: registered sources are only known at run time, so it is checked below.
+  f.get("source", p.source);
   f.get("file", p.file);
+  f.get("bag_topic", p.bag_topic);
   f.get("mode", p.mode, {"real_time", "rate", "afap"});
   f.get("rate", p.rate, core::Range{0.001, 1000.0});
   f.get("loop", p.loop);
@@ -49,8 +60,15 @@ DriverParams load_driver_params(core::ParamFile& f) {
   if (p.period_us > 0 && p.period_us < 10) {
     fail(f, fmt::format("period_us = {} is below 10 us", p.period_us));
   }
+  if (!source_available(p.source)) {
+    fail(f, unavailable_source(p.source));
+  }
   if (p.source == "file" && p.file.empty()) {
     fail(f, "source = file needs a recording: set file (or pass --file)");
+  }
+  if (!p.bag_topic.empty() && p.bag_topic.front() != '/') {
+    fail(f, fmt::format("bag_topic = '{}' must be a ROS name like /event_camera/events, or \"\" "
+                        "for the bag's first event topic", p.bag_topic));
   }
   if ((p.sensor_width == 0) != (p.sensor_height == 0)) {
     fail(f, fmt::format("sensor_width = {} and sensor_height = {} must both be 0 or both be set",
@@ -86,7 +104,18 @@ std::unique_ptr<EventSource> make_source(const DriverParams& p) {
   if (p.source == "file") {
     return std::make_unique<FileSource>(p.file, events::Resolution{p.sensor_width, p.sensor_height});
   }
-  return std::make_unique<SyntheticSource>(p.synthetic);
+  if (p.source == "synthetic") {
+    return std::make_unique<SyntheticSource>(p.synthetic);
+  }
+  const SourceFactory factory = find_source_factory(p.source);
+  if (!factory) {
+    throw core::ParamError(unavailable_source(p.source));
+  }
+  std::unique_ptr<EventSource> source = factory(p);
+  if (!source) {
+    throw core::ParamError(fmt::format("source = '{}': its factory made no source", p.source));
+  }
+  return source;
 }
 
 std::string yaml_quote(const std::string& text) {

@@ -6,6 +6,9 @@
 
 #include "event_camera_msgs/msg/EventPacketPubSubTypes.h"
 #include "evrace/bag/bag_error.hpp"
+#include "evrace/core/params.hpp"
+#include "evrace/driver/driver_params.hpp"
+#include "evrace/driver/source_registry.hpp"
 
 namespace evrace::recorder {
 
@@ -100,6 +103,15 @@ void BagSource::rewind() {
 
 std::string BagSource::name() const {
   return fmt::format("bag {} topic {} ({} {}x{})", path_.string(), topic_, encoding_, resolution_.width, resolution_.height);
+}
+
+void register_bag_source() {
+  driver::register_source("bag", [](const driver::DriverParams& p) -> std::unique_ptr<driver::EventSource> {
+    if (p.file.empty()) {
+      throw core::ParamError("source = bag needs a bag: set file (or pass --file BAG)");
+    }
+    return std::make_unique<BagSource>(p.file, p.bag_topic);
+  });
 }
 
 }  // namespace evrace::recorder

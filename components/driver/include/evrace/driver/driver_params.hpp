@@ -17,8 +17,11 @@ class ParamFile;
 namespace evrace::driver {
 
 struct DriverParams {
-  std::string source = "synthetic";  // "synthetic" (embedded gate stream) or "file"
-  std::string file;                  // recording played when source is "file"
+  // "synthetic" (embedded gate stream), "file", or a name registered with register_source()
+  // (source_registry.hpp; evrace drive registers "bag").
+  std::string source = "synthetic";
+  std::string file;                  // recording (source "file") or bag (source "bag") to play
+  std::string bag_topic = "/event_camera/events";  // source "bag": topic played; "" = the first
   std::string mode = "real_time";    // "real_time", "rate" (scaled by rate), "afap"
   double rate = 1.0;                 // playback speed factor for mode "rate"
   bool loop = false;                 // restart at the end of the source
@@ -35,13 +38,16 @@ struct DriverParams {
 };
 
 // Reads every driver key from the file, checks types, ranges and combinations, and calls finish()
-// (unknown keys are errors). Throws core::ParamError naming the source, key and value.
+// (unknown keys are errors). Throws core::ParamError naming the source, key and value; source must
+// be built in or already registered (register before loading).
 DriverParams load_driver_params(core::ParamFile& file);
 // Convenience: path may be empty (defaults only); overrides are "key:=value" (ROS -p syntax).
 DriverParams load_driver_params(const std::string& path, const std::vector<std::string>& overrides);
 
 DriverLoopConfig loop_config(const DriverParams& params);
-// The configured source; throws events::FormatError for a file that cannot be opened.
+// The configured source: built-in, else the registered factory for params.source. Throws
+// events::FormatError for a file that cannot be opened, core::ParamError naming the key and value
+// for a source that is neither built in nor registered.
 std::unique_ptr<EventSource> make_source(const DriverParams& params);
 
 // Quotes a string as a YAML scalar for an override ("file:=" + yaml_quote(path)).

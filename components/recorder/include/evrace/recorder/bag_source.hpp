@@ -45,4 +45,8 @@ class BagSource : public driver::EventSource {
   uint64_t skipped_ = 0;
 };
 
+// Registers BagSource as the driver's source "bag" (file = the bag, bag_topic = its topic). The
+// driver library cannot do this itself: the recorder links the driver, not the other way round.
+void register_bag_source();
+
 }  // namespace evrace::recorder
