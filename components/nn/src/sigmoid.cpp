@@ -1,31 +1,13 @@
-// Elementwise Sigmoid; backward from the saved output.
-
 #include "evrace/nn/sigmoid.hpp"
-
-#include <stdexcept>
 
 namespace evrace::nn {
 
-Tensor Sigmoid::forward(const Tensor& input, const RunOptions& run) {
-  Tensor out = zeros_like(input);
-  out.values = ((1.0F + (-input.values.array()).exp()).inverse()).matrix();
-  if (run.record) {
-    saved_.push_back(out);
-  }
-  return out;
+Matrix Sigmoid::apply(const Matrix& x) const {
+  return (1.0F + (-x.array()).exp()).inverse().matrix();
 }
 
-Tensor Sigmoid::backward(const Tensor& grad_output, const RunOptions& /*run*/) {
-  if (saved_.empty()) {
-    throw std::logic_error(name_ + ": backward without a recorded forward");
-  }
-  Tensor out = std::move(saved_.back());
-  saved_.pop_back();
-  require_same_shape(grad_output, out, name_);
-  const Matrix& y = out.values;
-  const Matrix& g = grad_output.values;
-  out.values = (g.array() * y.array() * (1.0F - y.array())).matrix();
-  return out;
+Matrix Sigmoid::input_gradient(const Matrix& y, const Matrix& g) const {
+  return (g.array() * y.array() * (1.0F - y.array())).matrix();
 }
 
 }  // namespace evrace::nn

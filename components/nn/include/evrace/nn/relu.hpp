@@ -1,25 +1,17 @@
 #pragma once
-// Elementwise max(x, 0) on a sparse or dense tensor (layout and active set kept).
+// Elementwise max(x, 0).
 
-#include <vector>
-
-#include "evrace/nn/layer.hpp"
+#include "evrace/nn/elementwise_activation.hpp"
 
 namespace evrace::nn {
 
-class ReLU : public Layer {
+class ReLU : public ElementwiseActivation {
  public:
-  explicit ReLU(std::string name = "relu") : name_(std::move(name)) {}
+  explicit ReLU(std::string name = "relu") : ElementwiseActivation(std::move(name)) {}
 
-  std::string name() const override { return name_; }
-  Tensor forward(const Tensor& input, const RunOptions& run) override;
-  Tensor backward(const Tensor& grad_output, const RunOptions& run) override;
-  void clear_saved() override { saved_.clear(); }
-  size_t saved_count() const override { return saved_.size(); }
-
- private:
-  std::string name_;
-  std::vector<Tensor> saved_;  // the output: the derivative is a function of it
+ protected:
+  Matrix apply(const Matrix& x) const override;
+  Matrix input_gradient(const Matrix& y, const Matrix& g) const override;
 };
 
 }  // namespace evrace::nn

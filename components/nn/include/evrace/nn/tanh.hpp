@@ -1,25 +1,17 @@
 #pragma once
-// Elementwise tanh(x) on a sparse or dense tensor (layout and active set kept).
+// Elementwise tanh(x).
 
-#include <vector>
-
-#include "evrace/nn/layer.hpp"
+#include "evrace/nn/elementwise_activation.hpp"
 
 namespace evrace::nn {
 
-class Tanh : public Layer {
+class Tanh : public ElementwiseActivation {
  public:
-  explicit Tanh(std::string name = "tanh") : name_(std::move(name)) {}
+  explicit Tanh(std::string name = "tanh") : ElementwiseActivation(std::move(name)) {}
 
-  std::string name() const override { return name_; }
-  Tensor forward(const Tensor& input, const RunOptions& run) override;
-  Tensor backward(const Tensor& grad_output, const RunOptions& run) override;
-  void clear_saved() override { saved_.clear(); }
-  size_t saved_count() const override { return saved_.size(); }
-
- private:
-  std::string name_;
-  std::vector<Tensor> saved_;  // the output: the derivative is a function of it
+ protected:
+  Matrix apply(const Matrix& x) const override;
+  Matrix input_gradient(const Matrix& y, const Matrix& g) const override;
 };
 
 }  // namespace evrace::nn
