@@ -40,6 +40,7 @@ struct DriveOptions {
   std::string qos_file;
   bool reliable = false;
   double duration_s = 0;
+  double wait_subscribers_s = 0;
   bool quiet = false;
 };
 
@@ -97,6 +98,10 @@ void run_drive(const DriveOptions& o) {
              params.loop ? ", looping" : "");
   std::fflush(stdout);
 
+  // Volatile topics: what is published before a subscriber matched is not delivered to it.
+  if (o.wait_subscribers_s > 0) {
+    node.wait_for_matched(1, std::chrono::milliseconds(static_cast<int64_t>(o.wait_subscribers_s * 1e3)));
+  }
   node.start();
   const int64_t start_ns = core::monotonic_ns();
   int64_t last_ns = start_ns;
@@ -175,6 +180,9 @@ void register_drive(CLI::App& app) {
   cmd->add_option("--remap", options->remaps, "ROS remapping from:=to (repeatable)");
   cmd->add_option("--qos-file", options->qos_file, "Fast DDS XML profiles (default params/qos/evrace_qos.xml)");
   cmd->add_flag("--reliable", options->reliable, "Use the reliable profile (for recording) instead of the topic's");
+  cmd->add_option("--wait-for-subscribers-s", options->wait_subscribers_s,
+                  "Wait up to this long for a subscriber before publishing (same as `evrace play`)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--duration-s", options->duration_s, "Stop after this many seconds (0 = end of source)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("-q,--quiet", options->quiet, "No per-second status lines");

@@ -49,7 +49,7 @@ let recorderOut = "";
 recorder.stdout.on("data", (d) => (recorderOut += d));
 const recorderExit = new Promise((resolve) => recorder.on("exit", (code, signal) => resolve({ code, signal })));
 await sleep(1000);
-const driveOut = execFileSync(evrace, ["drive", "--duration-s", "1.0", "--reliable", "-q"], { env, encoding: "utf8" });
+const driveOut = execFileSync(evrace, ["drive", "--duration-s", "1.0", "--reliable", "--wait-for-subscribers-s", "10", "-q"], { env, encoding: "utf8" });
 const published = Number(/published (\d+) packets/.exec(driveOut)?.[1] ?? -1);
 check(published > 500, `driver published ${published} packets`);
 await sleep(1000);
@@ -83,8 +83,8 @@ for (const f of files) {
     topicOf.set(id, ch.topic);
   }
   check([...topicOf.values()].includes("/event_camera/events"), `${f}: no /event_camera/events channel`);
-  // The driver publishes from its start (volatile, it waits for nobody): packets sent before the
-  // recorder's reader matched its writer are not part of the recording. From the first recorded
+  // The driver waits for the recorder's reader (--wait-for-subscribers-s) before publishing; a packet
+  // published before the match would not be part of the recording (volatile). From the first recorded
   // packet on, nothing may be missing.
   let nextSeq = -1n;
   let firstSeq = 0n;
