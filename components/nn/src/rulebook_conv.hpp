@@ -3,6 +3,8 @@
 // submanifold and the strided convolution. Weight layout [9*Cin x Cout]: block k (rows
 // k*Cin .. k*Cin+Cin-1) is W[k], the Cin x Cout matrix of offset k.
 //
+// Few channels (see use_im2col) gather all 9 offsets into one [sites x 9*C] matrix and run one GEMM.
+//
 // Determinism: forward and input-gradient work is split into chunks of a fixed number of sites
 // (not a fixed number of chunks), each output row is summed in offset order 0..8, and the
 // weight gradient is one task per offset. So results do not depend on the thread count.
@@ -19,6 +21,10 @@ namespace evrace::nn::detail {
 inline constexpr int64_t kSitesPerTask = 256;
 inline constexpr int kFewSiteTasks = 4;
 inline constexpr Eigen::Index kChannelBlock = 64;
+// At most this many channels read per site (Cin forward, Cout for the input gradient): fused
+// im2col GEMM (block 1's Cin = 2: nine K = 2 GEMMs and scatters cost more than the zero rows).
+inline constexpr Eigen::Index kIm2colMaxChannels = 4;
+bool use_im2col(Eigen::Index read_channels);
 
 // The channel block width for a kernel with `site_tasks` site chunks and `channels` outputs.
 Eigen::Index channel_block(int site_tasks, Eigen::Index channels);

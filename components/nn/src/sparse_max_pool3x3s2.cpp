@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "rulebook_conv.hpp"
 
@@ -16,7 +17,9 @@ Tensor SparseMaxPool3x3s2::forward(const Tensor& input, const RunOptions& run) {
   const Rulebook& rules = down.rules;
   const Eigen::Index channels = input.channels;
   Matrix out = Matrix::Constant(rules.n_out, channels, -std::numeric_limits<float>::infinity());
-  IndexMatrix argmax = IndexMatrix::Constant(rules.n_out, channels, -1);
+  // The argmax is kept only for a recorded forward (backward needs it).
+  IndexMatrix argmax;
+  if (run.record) argmax = IndexMatrix::Constant(rules.n_out, channels, -1);
   // Offsets in order, strict '>' : the first maximal input in offset order wins. Each output row
   // belongs to one chunk, so chunks write disjoint rows.
   const int tasks = chunk_count(rules.n_out, detail::kSitesPerTask);
@@ -30,24 +33,41 @@ Tensor SparseMaxPool3x3s2::forward(const Tensor& input, const RunOptions& run) {
       for (auto it = first; it != last; ++it) {
         const int32_t o = *it;
         const int32_t i = rules.in_idx[k][static_cast<size_t>(it - outs.begin())];
-        for (Eigen::Index c = 0; c < channels; ++c) {
-          const float v = input.values(i, c);
-          if (v > out(o, c)) {
-            out(o, c) = v;
-            argmax(o, c) = i;
+        const float* in_row = input.values.data() + Eigen::Index{i} * channels;
+        float* out_row = out.data() + Eigen::Index{o} * channels;
+        if (run.record) {
+          int32_t* arg_row = argmax.data() + Eigen::Index{o} * channels;
+          for (Eigen::Index c = 0; c < channels; ++c) {
+            if (in_row[c] > out_row[c]) {
+              out_row[c] = in_row[c];
+              arg_row[c] = i;
+            }
           }
+        } else {
+          for (Eigen::Index c = 0; c < channels; ++c) out_row[c] = in_row[c] > out_row[c] ? in_row[c] : out_row[c];
         }
       }
     }
   });
-  // Only inputs that are all NaN or -inf leave an argmax unset: use the window's first input in
-  // offset order, so the output is that value and backward stays well defined.
-  for (int k = 0; k < kKernelOffsets; ++k) {
+  // Only inputs that are all NaN or -inf leave a window's output unset (-inf, no argmax): use the
+  // window's first input in offset order, so the output is that value and backward stays well
+  // defined. (Rare: checked once over the outputs before walking the pairs.)
+  const float unset_value = -std::numeric_limits<float>::infinity();
+  const bool any_unset = run.record ? (argmax.array() < 0).any() : (out.array() == unset_value).any();
+  std::vector<uint8_t> fixed;  // inference: outputs already given their first input
+  if (any_unset && !run.record) fixed.assign(static_cast<size_t>(out.size()), 0);
+  for (int k = 0; any_unset && k < kKernelOffsets; ++k) {
     for (size_t j = 0; j < rules.out_idx[k].size(); ++j) {
       const int32_t o = rules.out_idx[k][j];
       for (Eigen::Index c = 0; c < channels; ++c) {
-        if (argmax(o, c) < 0) {
-          argmax(o, c) = rules.in_idx[k][j];
+        const size_t at = static_cast<size_t>(Eigen::Index{o} * channels + c);
+        const bool unset = run.record ? argmax(o, c) < 0 : (fixed[at] == 0 && out(o, c) == unset_value);
+        if (unset) {
+          if (run.record) {
+            argmax(o, c) = rules.in_idx[k][j];
+          } else {
+            fixed[at] = 1;
+          }
           out(o, c) = input.values(rules.in_idx[k][j], c);
         }
       }

@@ -1,0 +1,24 @@
+#pragma once
+// C += A * B over rows given by pointers: for j in [0, m), c_rows[j][0, n) += sum over
+// kk in [0, k) of a_rows[j][kk] * b[kk * ldb + (0, n)]. The rows come straight from the rulebook
+// (input rows read in place, output rows updated in place), so a convolution offset needs no
+// gather or scatter copies. Each output element is summed over kk in order, with FMA, in a
+// register, then added to C once: the result depends on the shapes only.
+//
+// AVX2/FMA only (compiled with a target attribute, dispatched at run time): callers check
+// vector_kernels_active() and otherwise use their portable Eigen path. n must be a multiple of 8.
+
+#include <cstdint>
+
+namespace evrace::nn::detail {
+
+void row_gemm_avx2(int64_t m, int64_t k, int64_t n, const float* const* a_rows, const float* b, int64_t ldb,
+                   float* const* c_rows);
+
+// The weight-gradient form: C[i][0, n) += sum over j in [0, pairs) of a_rows[j][i] * b_rows[j][0, n)
+// for i in [0, m) (C row-major, row stride ldc): A^T B with both operands' rows through
+// pointers. Summed over j in order, in registers, added to C once. n must be a multiple of 8.
+void row_gemm_at_avx2(int64_t pairs, int64_t m, int64_t n, const float* const* a_rows, const float* const* b_rows,
+                      float* c, int64_t ldc);
+
+}  // namespace evrace::nn::detail
