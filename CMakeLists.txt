@@ -34,6 +34,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+# Images (histogram previews, plots, detection overlays): PNG and video writing only.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 add_subdirectory(idl)
 add_subdirectory(components)

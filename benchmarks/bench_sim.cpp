@@ -1,4 +1,4 @@
-// Simulator speed at 240 x 180: simulated seconds per wall second (counter "x_real_time"), for the
+// Simulator speed at 240 x 180: simulated seconds per CPU second (counter "x_real_time"), for the
 // default configuration (random path, 4 gates, full noise model) and the spin test, plus the
 // renderer and the event model alone.
 #include <benchmark/benchmark.h>
@@ -20,16 +20,19 @@ void run_sim(benchmark::State& state, SimConfig config) {
   const int64_t chunk_ns = 100'000'000;  // 0.1 s simulated per iteration
   int64_t t = 0;
   uint64_t events = 0;
+  uint64_t box_count = 0;
   for (auto _ : state) {
     ev.clear();
     boxes.clear();
     t += chunk_ns;
     sim.run_until(t, ev, boxes);
     events += ev.size();
+    box_count += boxes.size();
   }
   const double sim_s = static_cast<double>(t) * 1e-9;
   state.counters["x_real_time"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
   state.counters["ev_per_sim_s"] = static_cast<double>(events) / sim_s;
+  state.counters["boxes_per_sim_s"] = static_cast<double>(box_count) / sim_s;
   state.counters["samples_per_sim_s"] = static_cast<double>(sim.stats().samples) / sim_s;
   state.counters["render_share"] =
       sim.stats().render_s / (sim.stats().render_s + sim.stats().events_s);
@@ -37,6 +40,15 @@ void run_sim(benchmark::State& state, SimConfig config) {
 
 void BM_SimDefaultRandomPath(benchmark::State& state) { run_sim(state, SimConfig{}); }
 BENCHMARK(BM_SimDefaultRandomPath)->Unit(benchmark::kMillisecond)->Iterations(30);
+
+// Sampling bound on the same seed and path: arg = flow_px_per_sample x 10 (0 = the older
+// log-change bound), to compare speed, event rate and boxes.
+void BM_SimSamplingBound(benchmark::State& state) {
+  SimConfig c;
+  c.sampling.flow_px_per_sample = static_cast<double>(state.range(0)) / 10.0;
+  run_sim(state, c);
+}
+BENCHMARK(BM_SimSamplingBound)->Arg(0)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(30);
 
 void BM_SimSpin(benchmark::State& state) {
   SimConfig c;

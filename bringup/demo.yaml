@@ -21,5 +21,13 @@ launch:
     command: evrace echo --topic /event_camera/events
     subscribes: [/event_camera/events]
 
-# Planned components (other issues) will be added here as they exist: detector, planner,
+  - name: detector                  # gate detector: EventPacket in, boxes in sensor pixels out
+    host: drone                     # or ground (the paper ran it offboard on a laptop GPU)
+    command: evrace detect --params params/detector.yaml   # add --model F until issue 6 ships one
+    params: params/detector.yaml
+    qos: params/qos/evrace_qos.xml  # detections: evrace_default_writer (reliable, keep last 10)
+    subscribes: [/event_camera/events (event_camera_msgs/msg/EventPacket)]
+    publishes: [/detector/detections (vision_msgs/msg/Detection2DArray), /diagnostics]
+
+# Planned components (other issues) will be added here as they exist: planner,
 # controller (PX4 offboard), recorder.

@@ -3,10 +3,11 @@
 # line (evrace drive --file F --afap, or -p key:=value). Unknown keys are errors.
 driver:
   ros__parameters:
-    source: synthetic          # synthetic (embedded gate stream) | file | bag (evrace drive only:
-                               # registered by the tool, it links the recorder)
+    source: synthetic          # synthetic (embedded gate stream) | file | bag | sim (bag and sim:
+                               # evrace drive only, registered by the tool that links them)
     file: ""                   # source file: recording (.dat, .raw EVT 2.0/3.0, .txt); source bag:
-                               # rosbag2 folder, .mcap or .db3
+                               # rosbag2 folder, .mcap or .db3; source sim: the simulator's params
+                               # (params/sim.yaml layout), "" = its built-in defaults
     bag_topic: /event_camera/events  # source bag: EventPacket/EventArray topic played (ROS name,
                                # leading /); "" = the bag's first event topic
     mode: real_time            # real_time | rate (speed factor below) | afap (as fast as possible)
@@ -28,3 +29,6 @@ driver:
       noise_fraction: 0.05     # share of uniform background-noise events, 0..1
       width: 240               # [px] 32..2048
       height: 180              # [px] 32..2048
+    sim:                       # the event-camera simulator streamed live (source: sim)
+      duration_s: 60.0         # [s] 0.001..1e5, simulated time per pass; loop restarts the same seed
+      seed: -1                 # -1..9.2e18; -1 = the seed of the sim params file

@@ -37,7 +37,9 @@ sim:
       min_box_px: 4.0              # [px] 0..4096, smaller boxes are dropped
       min_visible_fraction: 0.3    # 0..1, share of the frame not hidden by nearer surfaces
     sampling:
-      change_fraction: 0.5         # 0.01..4, largest log change per sample / threshold
+      flow_px_per_sample: 1.0      # [px] 0..16, largest image motion between samples (optic-flow
+                                   # bound, ESIM); 0 = the log-change bound below instead
+      change_fraction: 0.5         # 0.01..4, largest log change per sample / threshold (flow 0)
       min_rate_hz: 100.0           # [Hz] 1..1e6, slowest sampling
       max_rate_hz: 2000.0          # [Hz] 1..1e6 and >= min_rate_hz, fastest sampling
       label_rate_hz: 100.0         # [Hz] 1..1e4, boxes per second

@@ -6,11 +6,23 @@ add_executable(evrace
   cmd_echo.cpp
   cmd_demo.cpp
   cmd_bench.cpp
+  cmd_bench_detector.cpp
   cmd_record.cpp
   cmd_play.cpp
   cmd_bag.cpp
+  cmd_detect.cpp
+  cmd_datagen.cpp
+  cmd_train.cpp
+  cmd_eval.cpp
   progress.cpp)
 target_include_directories(evrace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(evrace PRIVATE evrace_recorder evrace_driver evrace_core evrace_events evrace_msgs
+  evrace_nn evrace_sim evrace_sim_params
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+# Libraries that land with later issues (components/CMakeLists.txt adds them when present).
+foreach(lib evrace_viz evrace_detector evrace_sim_source evrace_train)
+  if(TARGET ${lib})
+    target_link_libraries(evrace PRIVATE ${lib})
+  endif()
+endforeach()
 evrace_warnings(evrace)

@@ -352,7 +352,7 @@ void run_bench(const BenchOptions& o) {
 }  // namespace
 
 void register_bench(CLI::App& app) {
-  CLI::App* bench = app.add_subcommand("bench", "Measure the event path (transport over Fast DDS)");
+  CLI::App* bench = app.add_subcommand("bench", "Measure the event path (transport over Fast DDS) and the detector");
   bench->require_subcommand(1);
 
   auto options = std::make_shared<BenchOptions>();
@@ -380,6 +380,8 @@ void register_bench(CLI::App& app) {
   w->add_option("--period-us", worker->period_us);
   w->add_option("--qos-file", worker->qos_file);
   w->callback([worker] { run_worker(*worker); });
+
+  register_bench_detector(*bench);
 }
 
 }  // namespace evrace::tools

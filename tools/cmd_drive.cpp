@@ -16,6 +16,7 @@
 #include "evrace/driver/driver_node.hpp"
 #include "evrace/driver/driver_params.hpp"
 #include "evrace/recorder/bag_source.hpp"
+#include "evrace/sim/sim_source.hpp"
 
 namespace evrace::tools {
 
@@ -72,6 +73,7 @@ std::vector<std::string> to_overrides(const DriveOptions& o) {
 
 void run_drive(const DriveOptions& o) {
   recorder::register_bag_source();  // before loading: the loader accepts only available sources
+  sim::register_sim_source();
   std::string params_file = o.params_file;
   if (params_file.empty() && std::filesystem::exists("params/driver.yaml")) {
     params_file = "params/driver.yaml";
@@ -162,8 +164,10 @@ void register_drive(CLI::App& app) {
   cmd->add_option("--file", options->file,
                   "Recording to play (.dat, .raw EVT 2.0/3.0, .txt); with --source bag: the bag "
                   "(rosbag2 folder, .mcap, .db3)");
-  cmd->add_option("--source", options->source, "Event source (default file with --file, else synthetic)")
-      ->check(CLI::IsMember({"synthetic", "file", "bag"}));
+  cmd->add_option("--source", options->source,
+                  "Event source (default file with --file, else synthetic); sim: the simulator, "
+                  "--file = its params file (params/sim.yaml layout)")
+      ->check(CLI::IsMember({"synthetic", "file", "bag", "sim"}));
   cmd->add_option("--bag-topic", options->bag_topic,
                   "With --source bag: the EventPacket topic to play (default /event_camera/events; "
                   "\"\" = the bag's first event topic)")

@@ -14,6 +14,13 @@ void register_demo(CLI::App& app);       // cmd_demo.cpp: the README's main job
 void register_record(CLI::App& app);     // cmd_record.cpp: topics -> rosbag2 folder (MCAP)
 void register_play(CLI::App& app);       // cmd_play.cpp: bag -> topics
 void register_bag(CLI::App& app);        // cmd_bag.cpp: `evrace bag info | recover`
+void register_detect(CLI::App& app);     // cmd_detect.cpp: live detector participant / offline over a file
+void register_datagen(CLI::App& app);    // cmd_datagen.cpp: simulated N-AU-DR dataset
+void register_train(CLI::App& app);      // cmd_train.cpp: the paper's training stages
+void register_eval(CLI::App& app);       // cmd_eval.cpp: average precision reports
 void register_bench(CLI::App& app);      // cmd_bench.cpp: `evrace bench transport` (decode and file figures: benchmarks/)
+
+// `evrace bench detector` (cmd_bench_detector.cpp), added to the bench subcommand by register_bench.
+void register_bench_detector(CLI::App& bench);
 
 }  // namespace evrace::tools

@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
   evrace::tools::register_record(app);
   evrace::tools::register_play(app);
   evrace::tools::register_bag(app);
+  evrace::tools::register_detect(app);
+  evrace::tools::register_datagen(app);
+  evrace::tools::register_train(app);
+  evrace::tools::register_eval(app);
   evrace::tools::register_bench(app);
   try {
     app.parse(argc, argv);

@@ -5,14 +5,30 @@ target_include_directories(playback_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(playback_harness PUBLIC evrace_recorder evrace_driver evrace_events evrace_bag fmt::fmt)
 evrace_warnings(playback_harness)
 
+# The detector's chain (when the detector library exists).
+if(TARGET evrace_detector)
+  add_library(playback_detector_chain STATIC detector_chain.cpp)
+  target_link_libraries(playback_detector_chain PUBLIC playback_harness evrace_detector)
+  target_compile_definitions(playback_detector_chain PUBLIC EVRACE_HAVE_DETECTOR_CHAIN=1)
+  evrace_warnings(playback_detector_chain)
+endif()
+
 add_executable(playback_make_golden make_golden_main.cpp)
 target_link_libraries(playback_make_golden PRIVATE playback_harness)
+if(TARGET playback_detector_chain)
+  target_link_libraries(playback_make_golden PRIVATE playback_detector_chain)
+endif()
 target_compile_definitions(playback_make_golden PRIVATE
-  EVRACE_QOS_FILE="${PROJECT_SOURCE_DIR}/params/qos/evrace_qos.xml")
+  EVRACE_QOS_FILE="${PROJECT_SOURCE_DIR}/params/qos/evrace_qos.xml"
+  EVRACE_PLAYBACK_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 evrace_warnings(playback_make_golden)
 
-add_executable(test_playback test_playback_driver.cpp)
+add_executable(test_playback test_playback_driver.cpp test_playback_detections.cpp)
 target_link_libraries(test_playback PRIVATE playback_harness bag_test_util GTest::gtest_main)
+if(TARGET playback_detector_chain)
+  target_sources(test_playback PRIVATE test_playback_detector.cpp)
+  target_link_libraries(test_playback PRIVATE playback_detector_chain)
+endif()
 target_include_directories(test_playback PRIVATE ${PROJECT_SOURCE_DIR}/tests/bag)
 target_compile_definitions(test_playback PRIVATE
   EVRACE_QOS_FILE="${PROJECT_SOURCE_DIR}/params/qos/evrace_qos.xml"

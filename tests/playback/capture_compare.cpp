@@ -8,6 +8,7 @@
 
 #include "event_camera_msgs/msg/EventPacketPubSubTypes.h"
 #include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
+#include "vision_msgs/msg/Detection2DArrayPubSubTypes.h"
 #include "evrace/bag/bag_reader.hpp"
 #include "evrace/events/codec.hpp"
 
@@ -107,6 +108,53 @@ std::string diff_twist(const std::vector<uint8_t>& a_cdr, const std::vector<uint
   return "";
 }
 
+// Detections: the same number per message, in the same order (the detector publishes them by
+// decreasing score), each within the box and score tolerances.
+std::string diff_detections(const std::vector<uint8_t>& a_cdr, const std::vector<uint8_t>& g_cdr,
+                            const FieldTolerances& tol) {
+  vision_msgs::msg::Detection2DArray a, g;
+  if (!decode<vision_msgs::msg::Detection2DArrayPubSubType>(a_cdr, a)) return "actual: not a valid Detection2DArray CDR";
+  if (!decode<vision_msgs::msg::Detection2DArrayPubSubType>(g_cdr, g)) return "golden: not a valid Detection2DArray CDR";
+  if (tol.stamp_ns >= 0 && std::llabs(stamp_ns(a.header().stamp()) - stamp_ns(g.header().stamp())) > tol.stamp_ns) {
+    return fmt::format("header.stamp: {} ns vs {} ns (tolerance {})", stamp_ns(a.header().stamp()),
+                       stamp_ns(g.header().stamp()), tol.stamp_ns);
+  }
+  if (a.header().frame_id() != g.header().frame_id()) {
+    return fmt::format("header.frame_id: '{}' vs '{}'", a.header().frame_id(), g.header().frame_id());
+  }
+  if (a.detections().size() != g.detections().size()) {
+    return fmt::format("detections: {} vs {}", a.detections().size(), g.detections().size());
+  }
+  for (size_t i = 0; i < a.detections().size(); ++i) {
+    const vision_msgs::msg::Detection2D& da = a.detections()[i];
+    const vision_msgs::msg::Detection2D& dg = g.detections()[i];
+    const std::string at = fmt::format("detections[{}].", i);
+    if (da.id() != dg.id()) return fmt::format("{}id: '{}' vs '{}'", at, da.id(), dg.id());
+    const auto& ba = da.bbox();
+    const auto& bg = dg.bbox();
+    for (const std::string& d :
+         {diff_value((at + "bbox.center.x").c_str(), ba.center().position().x(), bg.center().position().x(), tol.box_px),
+          diff_value((at + "bbox.center.y").c_str(), ba.center().position().y(), bg.center().position().y(), tol.box_px),
+          diff_value((at + "bbox.size_x").c_str(), ba.size_x(), bg.size_x(), tol.box_px),
+          diff_value((at + "bbox.size_y").c_str(), ba.size_y(), bg.size_y(), tol.box_px)}) {
+      if (!d.empty()) return d;
+    }
+    if (da.results().size() != dg.results().size()) {
+      return fmt::format("{}results: {} vs {}", at, da.results().size(), dg.results().size());
+    }
+    for (size_t k = 0; k < da.results().size(); ++k) {
+      const auto& ha = da.results()[k].hypothesis();
+      const auto& hg = dg.results()[k].hypothesis();
+      if (ha.class_id() != hg.class_id()) {
+        return fmt::format("{}results[{}].class_id: '{}' vs '{}'", at, k, ha.class_id(), hg.class_id());
+      }
+      const std::string d = diff_value(fmt::format("{}results[{}].score", at, k).c_str(), ha.score(), hg.score(), tol.score_abs);
+      if (!d.empty()) return d;
+    }
+  }
+  return "";
+}
+
 // RTPS pads serialized samples to 4 bytes with zeros: equal up to that padding.
 std::string diff_bytes(const std::vector<uint8_t>& a, const std::vector<uint8_t>& g) {
   const size_t n = std::min(a.size(), g.size());
@@ -150,6 +198,8 @@ Comparison compare_captures(const std::filesystem::path& actual, const std::file
         d = diff_event_packet(am.data[i], gm.data[i], tol);
       } else if (gm.type == "geometry_msgs/msg/TwistStamped") {
         d = diff_twist(am.data[i], gm.data[i], tol);
+      } else if (gm.type == "vision_msgs/msg/Detection2DArray") {
+        d = diff_detections(am.data[i], gm.data[i], tol);
       } else {
         d = diff_bytes(am.data[i], gm.data[i]);
       }

@@ -9,8 +9,9 @@ add_executable(test_sim
   test_trajectory.cpp
   test_event_model.cpp
   test_event_noise.cpp
-  test_simulator.cpp)
-target_link_libraries(test_sim PRIVATE evrace_sim GTest::gtest_main)
+  test_simulator.cpp
+  test_dataset.cpp)
+target_link_libraries(test_sim PRIVATE evrace_sim nlohmann_json::nlohmann_json GTest::gtest_main)
 evrace_warnings(test_sim)
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60)
 
@@ -20,3 +21,9 @@ target_compile_definitions(test_sim_params PRIVATE
   EVRACE_SIM_PARAMS_FILE="${PROJECT_SOURCE_DIR}/params/sim.yaml")
 evrace_warnings(test_sim_params)
 gtest_discover_tests(test_sim_params DISCOVERY_TIMEOUT 60)
+
+# test_sim_source: the simulator as the driver's "sim" source (links the driver, so DDS types).
+add_executable(test_sim_source test_sim_source.cpp)
+target_link_libraries(test_sim_source PRIVATE evrace_sim_source GTest::gtest_main)
+evrace_warnings(test_sim_source)
+gtest_discover_tests(test_sim_source DISCOVERY_TIMEOUT 60)

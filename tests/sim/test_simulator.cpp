@@ -84,6 +84,27 @@ TEST(Simulator, GivenRandomPathWhenRecordingWrittenThenEvraceReadersReadItBack) 
   std::filesystem::remove_all(dir);
 }
 
+TEST(Simulator, GivenSpinWhenSampledThenTheFlowBoundSetsTheSampleRate) {
+  // Spin about the vertical axis at 1.5 rad/s, fx = fy = 120 px: image motion is 180 px/s at the
+  // centre and about 180 * 2.1 px/s in the corners (x = 1, y = 0.75: |(1 + x^2, x y)| = 2.14).
+  auto samples_at = [](double px_per_sample) {
+    SimConfig c = spin_config();
+    c.sampling.flow_px_per_sample = px_per_sample;
+    Simulator sim(c);
+    std::vector<events::Event> ev;
+    std::vector<events::Box> boxes;
+    sim.run_until(200'000'000, ev, boxes);
+    EXPECT_GE(sim.stats().max_flow_pxps, 180.0 * 1.9);
+    EXPECT_LE(sim.stats().max_flow_pxps, 180.0 * 2.2);
+    return sim.stats().samples;
+  };
+  const uint64_t one = samples_at(1.0), two = samples_at(2.0);
+  EXPECT_GE(one, static_cast<uint64_t>(0.2 * 180 * 1.9));       // <= 1 px per sample
+  EXPECT_LE(one, static_cast<uint64_t>(0.2 * 180 * 2.2) + 22);  // not many more (+ label ticks)
+  EXPECT_GE(two, static_cast<uint64_t>(0.2 * 180 * 1.9 / 2.0));
+  EXPECT_LT(two, one);
+}
+
 TEST(Simulator, GivenBadConfigWhenBuiltThenErrorNamesTheParameter) {
   SimConfig c;
   c.sampling.max_rate_hz = 10;  // below min_rate_hz 100

@@ -50,6 +50,8 @@ DriverParams load_driver_params(core::ParamFile& f) {
   f.get("synthetic.noise_fraction", p.synthetic.noise_fraction, core::Range{0.0, 1.0});
   f.get("synthetic.width", p.synthetic.width, core::Range{32, 2048});
   f.get("synthetic.height", p.synthetic.height, core::Range{32, 2048});
+  f.get("sim.duration_s", p.sim.duration_s, core::Range{0.001, 1e5});
+  f.get("sim.seed", p.sim.seed, core::Range{-1, 9.2e18});
   f.finish();
 
   // Combinations the per-key checks cannot see.

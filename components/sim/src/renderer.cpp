@@ -126,13 +126,70 @@ void Renderer::setup_quads(const Scene& scene, const CameraPose& cam) {
   }
 }
 
-float Renderer::shade_at(const Scene& scene, int q, float x, float y, float scale) const {
-  const QuadForms& f = forms_[static_cast<size_t>(q)];
-  const Quad& quad = scene.quads[static_cast<size_t>(q)];
+namespace {
+
+// Box-filtered checker at the pixel position (x, y) of quad form f, in float (the hot loop).
+inline float shade_plain(const Renderer::QuadForms& f, float inv_cell, float dark, float bright,
+                         float x, float y) {
+  using texture_detail::odd_fraction;
   const float inv = 1.0f / (f.wx * x + f.wy * y + f.w0);
   const float u = (f.ux * x + f.uy * y + f.u0) * inv;
   const float v = (f.vx * x + f.vy * y + f.v0) * inv;
   // Extent of the pixel's footprint along u and v: |du/dx| + |du/dy| (derivative of a ratio).
+  const float fu = (std::fabs((f.ux - u * f.wx) * inv) + std::fabs((f.uy - u * f.wy) * inv));
+  const float fv = (std::fabs((f.vx - v * f.wx) * inv) + std::fabs((f.vy - v * f.wy) * inv));
+  const float ou = odd_fraction(u * inv_cell, fu * inv_cell);
+  const float ov = odd_fraction(v * inv_cell, fv * inv_cell);
+  const float b_share = ou * (1.0f - ov) + ov * (1.0f - ou);
+  return dark + (bright - dark) * b_share;
+}
+
+// Shades pixels xa..xb of row py, which all see quad f, into out[xa..xb]: shade_plain's arithmetic
+// with the row's constant terms hoisted and odd_fraction's branches as 0/1 masks. (GCC 12 -O3 does
+// not vectorise it yet: "control flow in loop"; an explicit SIMD version is the next step.)
+void shade_run(const Renderer::QuadForms& f, float inv_cell, float dark, float bright, float py,
+               int xa, int xb, float* out) {
+  // Selects as arithmetic on 0/1 masks: the results equal odd_fraction's.
+  auto floor_ = [](float a) {
+    const auto t = static_cast<float>(static_cast<int32_t>(a));
+    return t - static_cast<float>(t > a);
+  };
+  auto integral = [&](float a) {
+    const float half = floor_(0.5f * a);
+    return half + std::max(a - 2.0f * half - 1.0f, 0.0f);
+  };
+  auto odd = [&](float c, float w) {
+    const auto point = static_cast<float>(c - 2.0f * floor_(0.5f * c) >= 1.0f);
+    const float wd = std::max(w, 1e-4f);
+    const float box = (integral(c + 0.5f * wd) - integral(c - 0.5f * wd)) / wd;
+    const auto tiny = static_cast<float>(w < 1e-4f), wide = static_cast<float>(w > 4.0f);
+    return tiny * point + (1.0f - tiny) * (wide * 0.5f + (1.0f - wide) * box);
+  };
+  const float wy = f.wy * py + f.w0, uy = f.uy * py + f.u0, vy = f.vy * py + f.v0;
+  for (int x = xa; x <= xb; ++x) {
+    const float px = static_cast<float>(x) + 0.5f;
+    const float inv = 1.0f / (f.wx * px + wy);
+    const float u = (f.ux * px + uy) * inv;
+    const float v = (f.vx * px + vy) * inv;
+    const float fu = (std::fabs((f.ux - u * f.wx) * inv) + std::fabs((f.uy - u * f.wy) * inv));
+    const float fv = (std::fabs((f.vx - v * f.wx) * inv) + std::fabs((f.vy - v * f.wy) * inv));
+    const float ou = odd(u * inv_cell, fu * inv_cell);
+    const float ov = odd(v * inv_cell, fv * inv_cell);
+    const float b_share = ou * (1.0f - ov) + ov * (1.0f - ou);
+    out[x] = dark + (bright - dark) * b_share;
+  }
+}
+
+}  // namespace
+
+float Renderer::shade_at(const Scene& scene, int q, float x, float y, float scale) const {
+  const QuadForms& f = forms_[static_cast<size_t>(q)];
+  const QuadShade& s = shades_[static_cast<size_t>(q)];
+  if (s.plain && scale == 1.0f) return shade_plain(f, s.inv_cell, s.dark, s.bright, x, y);
+  const Quad& quad = scene.quads[static_cast<size_t>(q)];
+  const float inv = 1.0f / (f.wx * x + f.wy * y + f.w0);
+  const float u = (f.ux * x + f.uy * y + f.u0) * inv;
+  const float v = (f.vx * x + f.vy * y + f.v0) * inv;
   const float fu = (std::fabs((f.ux - u * f.wx) * inv) + std::fabs((f.uy - u * f.wy) * inv)) * scale;
   const float fv = (std::fabs((f.vx - v * f.wx) * inv) + std::fabs((f.vy - v * f.wy) * inv)) * scale;
   const float albedo = scene.textures[static_cast<size_t>(quad.texture)].sample(u, v, fu, fv);
@@ -154,6 +211,13 @@ void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& o
   std::fill(depth_.begin(), depth_.end(), 0.0f);
   light_ = static_cast<float>(scene.white_dn * scene.lights.factor(t_s));
   setup_quads(scene, camera_pose(pose, config_.camera_uptilt_rad));
+  shades_.resize(scene.quads.size());
+  for (size_t q = 0; q < scene.quads.size(); ++q) {
+    const Texture& t = scene.textures[static_cast<size_t>(scene.quads[q].texture)];
+    const float k = scene.quads[q].shade * light_;
+    shades_[q] = {static_cast<float>(1.0 / t.cell_m), static_cast<float>(t.albedo_a) * k,
+                  static_cast<float>(t.albedo_b) * k, t.variation == 0.0};
+  }
   const float near = static_cast<float>(camera_.near_m);
 
   // 1. Visibility at pixel centres (inverse depth buffer: larger is nearer).
@@ -181,16 +245,33 @@ void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& o
     if (gate >= 0) out.gate_drawn[static_cast<size_t>(gate)] += drawn;
   }
 
-  // 2. Shading once per pixel; gate visibility counts.
+  // 2. Shading once per pixel; gate visibility counts; nearest depth (for adaptive sampling).
+  out.max_inverse_depth = *std::max_element(depth_.begin(), depth_.end());
+  out.inverse_depth.assign(depth_.begin(), depth_.end());
+  // Runs of pixels that see the same quad are shaded together.
   for (int y = 0; y < H; ++y) {
-    for (int x = 0; x < W; ++x) {
-      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
-      const int q = out.quad[i];
-      if (q < 0) continue;
-      out.intensity[i] =
-          shade_at(scene, q, static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f, 1.0f);
-      const int gate = scene.quads[static_cast<size_t>(q)].gate;
-      if (gate >= 0) ++out.gate_visible[static_cast<size_t>(gate)];
+    const float py = static_cast<float>(y) + 0.5f;
+    const size_t row = static_cast<size_t>(y) * static_cast<size_t>(W);
+    const int16_t* ids = out.quad.data() + row;
+    float* intensity = out.intensity.data() + row;
+    for (int x = 0; x < W;) {
+      const int q = ids[x];
+      int end = x + 1;
+      while (end < W && ids[end] == q) ++end;
+      if (q >= 0) {
+        const QuadShade& sh = shades_[static_cast<size_t>(q)];
+        if (sh.plain) {
+          shade_run(forms_[static_cast<size_t>(q)], sh.inv_cell, sh.dark, sh.bright, py, x, end - 1,
+                    intensity);
+        } else {
+          for (int k = x; k < end; ++k) {
+            intensity[k] = shade_at(scene, q, static_cast<float>(k) + 0.5f, py, 1.0f);
+          }
+        }
+        const int gate = scene.quads[static_cast<size_t>(q)].gate;
+        if (gate >= 0) out.gate_visible[static_cast<size_t>(gate)] += end - x;
+      }
+      x = end;
     }
   }
 

@@ -48,6 +48,7 @@ void read_sim_params(core::ParamFile& f, SimConfig& c) {
   f.get("labels.min_box_px", c.labels.min_box_px, Range{0, 4096});
   f.get("labels.min_visible_fraction", c.labels.min_visible_fraction, Range{0, 1});
 
+  f.get("sampling.flow_px_per_sample", c.sampling.flow_px_per_sample, Range{0, 16});
   f.get("sampling.change_fraction", c.sampling.change_fraction, Range{0.01, 4});
   f.get("sampling.min_rate_hz", c.sampling.min_rate_hz, Range{1, 1e6});
   f.get("sampling.max_rate_hz", c.sampling.max_rate_hz, Range{1, 1e6});

@@ -38,6 +38,7 @@ void validate(const SimConfig& c) {
   validate(c.events);
   check(c.labels.min_box_px, 0, 4096, "labels.min_box_px");
   check(c.labels.min_visible_fraction, 0, 1, "labels.min_visible_fraction");
+  check(c.sampling.flow_px_per_sample, 0, 16, "sampling.flow_px_per_sample");
   check(c.sampling.change_fraction, 0.01, 4, "sampling.change_fraction");
   check(c.sampling.min_rate_hz, 1, 1e6, "sampling.min_rate_hz");
   check(c.sampling.max_rate_hz, c.sampling.min_rate_hz, 1e6, "sampling.max_rate_hz");
@@ -130,6 +131,39 @@ void Simulator::label_at(int64_t t_ns, std::vector<events::Box>& boxes) {
   ++stats_.labels;
 }
 
+double Simulator::flow_bound_pxps(int64_t t_ns) const {
+  // Velocities by a central difference of the trajectory (1 ms), in the camera frame.
+  constexpr double h = 1e-3;
+  const double t_s = static_cast<double>(t_ns) * 1e-9;
+  const double uptilt = render_config(config_).camera_uptilt_rad;
+  const CameraPose a = camera_pose(trajectory_->pose_at(std::max(0.0, t_s - h)), uptilt);
+  const CameraPose b = camera_pose(trajectory_->pose_at(t_s + h), uptilt);
+  const double span = t_s + h - std::max(0.0, t_s - h);
+  const Eigen::Vector3d v = a.rotation.transpose() * (b.centre - a.centre) / span;
+  const Eigen::AngleAxisd turn(a.rotation.transpose() * b.rotation);
+  const Eigen::Vector3d w = turn.axis() * (turn.angle() / span);
+  // Optic flow of a static point at normalised image position (x, y), inverse depth rho:
+  //   du = (x vz - vx) rho + x y wx - (1 + x^2) wy + y wz
+  //   dv = (y vz - vy) rho + (1 + y^2) wx - x y wy - x wz      (times the focal length)
+  // The largest magnitude over a grid of pixels with their rendered depth (every 3rd pixel:
+  // the flow is smooth within a surface).
+  const auto W = static_cast<int>(camera_.width), H = static_cast<int>(camera_.height);
+  const float* rho = frame_.inverse_depth.data();
+  const bool have_depth = frame_.inverse_depth.size() == static_cast<size_t>(W) * H;
+  double best = 0;
+  for (int r = 1; r < H; r += 3) {
+    const double y = (r + 0.5 - camera_.cy) / camera_.fy;
+    for (int c = 1; c < W; c += 3) {
+      const double x = (c + 0.5 - camera_.cx) / camera_.fx;
+      const double p = have_depth ? rho[static_cast<size_t>(r) * W + c] : frame_.max_inverse_depth;
+      const double du = (x * v.z() - v.x()) * p + x * y * w.x() - (1 + x * x) * w.y() + y * w.z();
+      const double dv = (y * v.z() - v.y()) * p + (1 + y * y) * w.x() - x * y * w.y() - x * w.z();
+      best = std::max(best, du * du * camera_.fx * camera_.fx + dv * dv * camera_.fy * camera_.fy);
+    }
+  }
+  return std::sqrt(best);
+}
+
 void Simulator::run_until(int64_t t_end_ns, std::vector<events::Event>& events,
                           std::vector<events::Box>& boxes) {
   const auto label_period_ns =
@@ -150,16 +184,28 @@ void Simulator::run_until(int64_t t_end_ns, std::vector<events::Event>& events,
     const int64_t step_ns = t - model_.time_ns();
     model_.step(frame_.intensity.data(), t, events);
     stats_.events_s += seconds_since(t0);
-    // Next interval from the observed rate of change (ESIM-style adaptive sampling).
-    const double change = model_.last_max_log_change();
     double next = static_cast<double>(max_dt_ns);
-    if (change > 0) next = target_change / change * static_cast<double>(step_ns);
-    dt_ns_ = std::clamp(static_cast<int64_t>(next), min_dt_ns, max_dt_ns);
+    if (config_.sampling.flow_px_per_sample > 0) {
+      // Next interval from the optic-flow bound at the new sample (ESIM's bound).
+      const double flow = flow_bound_pxps(t);
+      stats_.max_flow_pxps = std::max(stats_.max_flow_pxps, flow);
+      if (flow > 0) next = config_.sampling.flow_px_per_sample / flow * 1e9;
+    } else {
+      // Next interval from the observed rate of change of the log intensity.
+      const double change = model_.last_max_log_change();
+      if (change > 0) next = target_change / change * static_cast<double>(step_ns);
+    }
+    dt_ns_ = std::clamp(static_cast<int64_t>(std::min(next, 9e18)), min_dt_ns, max_dt_ns);
   }
 }
 
 RecordingSummary write_recording(Simulator& sim, const std::filesystem::path& stem,
                                  double duration_s, double chunk_s) {
+  return write_recording(sim, stem, duration_s, chunk_s, RecordingChunkFn{});
+}
+
+RecordingSummary write_recording(Simulator& sim, const std::filesystem::path& stem,
+                                 double duration_s, double chunk_s, const RecordingChunkFn& on_chunk) {
   if (!(duration_s > 0 && chunk_s > 0)) {
     throw std::invalid_argument(fmt::format(
         "write_recording: duration_s {} and chunk_s {} must be positive", duration_s, chunk_s));
@@ -175,9 +221,13 @@ RecordingSummary write_recording(Simulator& sim, const std::filesystem::path& st
   for (int64_t t = sim.time_ns(); t < end_ns;) {
     t = std::min(t + chunk_ns, end_ns);
     chunk.clear();
+    const size_t first_box = boxes.size();
     sim.run_until(t, chunk, boxes);
     writer->write(chunk);
     summary.events += chunk.size();
+    if (on_chunk) {
+      on_chunk(chunk, std::span<const events::Box>(boxes).subspan(first_box), t);
+    }
   }
   writer->close();
   events::write_boxes(summary.boxes_path, boxes);

@@ -16,6 +16,13 @@ class ParamFile;
 
 namespace evrace::driver {
 
+// Source "sim" (registered by evrace_sim_source): `file` names the simulator's params file
+// (params/sim.yaml layout; "" = the built-in defaults).
+struct SimSourceParams {
+  double duration_s = 60.0;  // simulated seconds per pass (loop restarts the same seed)
+  long seed = -1;            // -1 = the seed of the sim params file
+};
+
 struct DriverParams {
   // "synthetic" (embedded gate stream), "file", or a name registered with register_source()
   // (source_registry.hpp; evrace drive registers "bag").
@@ -35,6 +42,7 @@ struct DriverParams {
   unsigned long read_chunk_events = 16384;
   double diagnostics_period_s = 1.0;
   SyntheticConfig synthetic;         // "synthetic.rate_eps", ".duration_s", ".seed", ...
+  SimSourceParams sim;               // "sim.duration_s", "sim.seed" (source "sim")
 };
 
 // Reads every driver key from the file, checks types, ranges and combinations, and calls finish()

@@ -30,6 +30,8 @@ struct Frame {
   std::vector<int16_t> quad;       // nearest quad at each pixel centre, -1 = none
   std::vector<int32_t> gate_drawn;    // per gate: pixel centres inside its frame, ignoring occlusion
   std::vector<int32_t> gate_visible;  // per gate: pixel centres where its frame is the nearest
+  float max_inverse_depth = 0;        // [1/m] of the nearest surface at any pixel centre
+  std::vector<float> inverse_depth;   // [1/m] per pixel centre along the optical axis, 0 = none
 };
 
 class Renderer {
@@ -67,9 +69,18 @@ class Renderer {
   void setup_quads(const Scene& scene, const CameraPose& cam);
   float shade_at(const Scene& scene, int q, float x, float y, float footprint_scale) const;
 
+  // Per-quad shading constants in float (checker textures without variation take a fast path).
+  struct QuadShade {
+    float inv_cell = 1;   // 1 / cell_m
+    float dark = 0;       // albedo_a * shade * light
+    float bright = 0;     // albedo_b * shade * light
+    bool plain = true;    // no smooth variation term
+  };
+
   PinholeCamera camera_;
   RenderConfig config_;
   std::vector<QuadForms> forms_;
+  std::vector<QuadShade> shades_;
   std::vector<float> depth_;
   std::vector<uint8_t> edge_;
   float light_ = 1;

@@ -23,7 +23,7 @@ struct Quad {
 };
 
 struct Gate {
-  Eigen::Vector3d centre;   // centre of the opening [m]
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // centre of the opening [m]
   double yaw = 0;           // the gate's normal points along (cos yaw, sin yaw, 0) [rad]
   double inner_m = 1.5;     // side of the square opening [m]
   double frame_m = 0.2;     // width of the frame bars [m]

@@ -3,15 +3,21 @@
 // events in chunks, plus gate boxes at a fixed label rate; and a writer of one recording in the
 // N-AU-DR layout (<stem>_td.dat + <stem>_bbox.npy, SPEC.md section 6).
 //
-// Sampling: after each sample the next interval is chosen so that no pixel's filtered log
-// intensity should change by more than change_fraction of the smaller nominal threshold,
-// estimated from the last step's largest change (ESIM's adaptive sampling), bounded by
+// Sampling (flow_px_per_sample > 0, the default): after each sample the next interval is chosen
+// so that no image point moves by more than flow_px_per_sample pixels, from the analytic optic
+// flow bound of the camera's linear and angular velocity and the nearest depth in view (ESIM's
+// bound; the event model interpolates every pixel's log intensity linearly in between).
+// flow_px_per_sample = 0 selects the older bound: no pixel's filtered log intensity should change
+// by more than change_fraction of the smaller threshold, from the last step's largest change
+// (it sits at max_rate_hz whenever any edge moves). Either way bounded by
 // [1 / max_rate_hz, 1 / min_rate_hz]; samples always land on the label ticks, where the labels
 // are computed from that very render (occlusion buffer included).
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,7 +42,8 @@ struct CameraConfig {
 };
 
 struct SamplingConfig {
-  double change_fraction = 0.5;  // largest log change per sample / threshold, 0.01..4
+  double flow_px_per_sample = 1.0;  // [px] largest image motion per sample, 0..16; 0 = log bound
+  double change_fraction = 0.5;  // largest log change per sample / threshold, 0.01..4 (flow 0)
   double min_rate_hz = 100;      // [Hz] slowest sampling, 1..1e6
   double max_rate_hz = 2000;     // [Hz] fastest sampling, >= min_rate_hz
   double label_rate_hz = 100;    // [Hz] boxes, 1..1e4
@@ -88,6 +95,7 @@ struct SimulatorStats {
   uint64_t boxes = 0;
   double render_s = 0;       // wall time spent rendering
   double events_s = 0;       // wall time in the event model
+  double max_flow_pxps = 0;  // largest optic-flow bound seen [px/s]
 };
 
 class Simulator {
@@ -113,6 +121,7 @@ class Simulator {
  private:
   void render_at(int64_t t_ns);
   void label_at(int64_t t_ns, std::vector<events::Box>& boxes);
+  double flow_bound_pxps(int64_t t_ns) const;  // image motion bound at t from the trajectory
 
   SimConfig config_;
   Scene scene_;
@@ -137,5 +146,11 @@ struct RecordingSummary {
 // chunks of chunk_s). Throws events::FormatError (from the writers) naming the file on failure.
 RecordingSummary write_recording(Simulator& sim, const std::filesystem::path& stem,
                                  double duration_s, double chunk_s = 0.05);
+// Same, calling on_chunk(events, boxes, chunk end time [ns]) after each chunk is simulated (the
+// boxes are those of that chunk's label ticks), e.g. for previews and progress.
+using RecordingChunkFn = std::function<void(std::span<const events::Event>,
+                                            std::span<const events::Box>, int64_t)>;
+RecordingSummary write_recording(Simulator& sim, const std::filesystem::path& stem,
+                                 double duration_s, double chunk_s, const RecordingChunkFn& on_chunk);
 
 }  // namespace evrace::sim

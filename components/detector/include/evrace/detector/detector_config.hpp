@@ -1,0 +1,55 @@
+#pragma once
+// The detector's parameters (node name "detector"), loaded from params/detector.yaml with core's
+// ParamFile. The defaults live here only; the YAML documents unit and range beside each value.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "evrace/events/histogram.hpp"
+
+namespace evrace::core {
+class ParamFile;
+}
+
+namespace evrace::detector {
+
+struct DetectorConfig {
+  std::string model = "models/gate_detector.evnn";  // resolved by resolve_model_path()
+  unsigned long window_events = 10'000;             // events per window (no overlap)
+  // "pad": sensor centred in the network plane without resampling (default);
+  // "resize": the reference's nearest-neighbour stretch.
+  std::string plane_mode = "pad";
+  double confidence_threshold = 0.6;          // live participant (the paper's robot)
+  double offline_confidence_threshold = 0.3;  // `evrace detect RECORDING` (the paper's evaluation)
+  double nms_iou = 0.1;
+  int threads = 1;            // inference threads (results are bit-identical for any count)
+  double max_gap_ms = 100.0;  // a pause longer than this between events resets the GRU state
+  bool reset_on_drop = true;  // live: a dropped (skipped) window resets the state like a seq gap
+  // live: "latest" (drop windows while inference is busy) or "lossless" (the subscription waits:
+  // bag replays through the live node, playback tests).
+  std::string window_queue = "latest";
+  std::string input_topic = "/event_camera/events";
+  std::string output_topic = "/detector/detections";
+  double diagnostics_period_s = 1.0;
+
+  events::PlaneMapping::Mode mapping_mode() const {
+    return plane_mode == "resize" ? events::PlaneMapping::Mode::NearestResize
+                                  : events::PlaneMapping::Mode::Pad;
+  }
+  long long max_gap_ns() const { return static_cast<long long>(max_gap_ms * 1e6); }
+};
+
+// Reads every detector key, checks types and ranges, then finish() (unknown keys are errors).
+// Throws core::ParamError naming the source, the key and the value.
+DetectorConfig load_detector_config(core::ParamFile& file);
+// path may be empty (defaults only); overrides are "key:=value" (ROS -p syntax).
+DetectorConfig load_detector_config(const std::string& path,
+                                    const std::vector<std::string>& overrides);
+
+// A relative model path is tried under the working directory, then under the source tree
+// (EVRACE_SOURCE_DIR). Throws std::runtime_error when neither exists; for the default model the
+// message says it is not shipped yet and how to pass another (--model) or use --random-init.
+std::filesystem::path resolve_model_path(const std::string& model);
+
+}  // namespace evrace::detector

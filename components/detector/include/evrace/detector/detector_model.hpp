@@ -1,0 +1,58 @@
+#pragma once
+// The network the detector runs: a RecurrentDetector (the paper's model; its GRU state is carried
+// from window to window) or a SparseVgg (no state), with any ModelConfig a model file carries,
+// plus the thread pool it runs on. One window (batch 1) per forward().
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "evrace/nn/models.hpp"
+#include "evrace/nn/thread_pool.hpp"
+#include "evrace/nn/yolo.hpp"
+
+namespace evrace::detector {
+
+class DetectorModel {
+ public:
+  // Takes a built (and loaded or initialised) model; threads >= 1. Throws std::invalid_argument
+  // for an architecture the detector cannot run (dense_vgg) or a model that does not take
+  // [off, on] counts (input_channels != 2).
+  DetectorModel(std::unique_ptr<nn::Model> model, int threads, std::string source);
+
+  // One window's sparse input (batch 1) -> the YOLO outputs of that window (grid*11 values).
+  // The recurrent model updates its state.
+  std::vector<float> forward(const nn::Tensor& input);
+  void reset_state();  // zero GRU state (no-op for sparse_vgg)
+  bool recurrent() const { return recurrent_ != nullptr; }
+  bool state_is_zero() const { return recurrent_ == nullptr || state_.empty(); }
+
+  const nn::ModelConfig& config() const { return model_->config(); }
+  nn::YoloGeometry geometry() const;
+  std::string architecture() const { return model_->architecture(); }
+  const std::string& source() const { return source_; }  // file name or "random-init seed N"
+  nn::Model& model() { return *model_; }
+  int threads() const { return pool_ ? pool_->threads() : 1; }
+
+ private:
+  std::unique_ptr<nn::Model> model_;
+  nn::RecurrentDetector* recurrent_ = nullptr;
+  nn::SparseVgg* vgg_ = nullptr;
+  nn::RecurrentState state_;
+  std::unique_ptr<nn::ThreadPool> pool_;  // null for one thread (the calling thread)
+  std::string source_;
+};
+
+// Reads the header, builds the architecture it names with the file's ModelConfig and loads the
+// weights. Throws std::runtime_error naming the file (nn's load_model messages, or an
+// architecture the detector does not run).
+std::unique_ptr<DetectorModel> load_detector_model(const std::filesystem::path& path, int threads);
+
+// A randomly initialised network (development and demos only: its detections mean nothing).
+std::unique_ptr<DetectorModel> random_detector_model(
+    uint64_t seed, int threads, const nn::ModelConfig& config = nn::ModelConfig::paper(),
+    const std::string& architecture = "recurrent_detector");
+
+}  // namespace evrace::detector

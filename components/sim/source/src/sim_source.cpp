@@ -1,0 +1,74 @@
+#include "evrace/sim/sim_source.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "evrace/core/params.hpp"
+#include "evrace/driver/driver_params.hpp"
+#include "evrace/driver/source_registry.hpp"
+#include "evrace/sim/sim_params.hpp"
+
+namespace evrace::sim {
+
+namespace {
+// Simulated per refill: short, so that live streaming starts at once and memory stays small.
+constexpr int64_t kChunkNs = 10'000'000;
+}  // namespace
+
+SimSource::SimSource(const SimConfig& config, double duration_s, std::string origin)
+    : config_(config), duration_s_(duration_s), origin_(std::move(origin)) {
+  if (!(duration_s > 0 && duration_s <= 1e5)) {
+    throw std::invalid_argument(fmt::format("sim source: duration_s = {} is not in (0, 1e5]", duration_s));
+  }
+  config_.trajectory.random.duration_s = std::max(config_.trajectory.random.duration_s, duration_s);
+  rewind();
+}
+
+events::Resolution SimSource::resolution() const { return sim_->resolution(); }
+
+bool SimSource::read(std::vector<events::Event>& out, size_t max_events) {
+  out.clear();
+  const auto end_ns = static_cast<int64_t>(std::llround(duration_s_ * 1e9));
+  // Refill until events are pending or the pass is over (a still scene may give empty chunks).
+  while (pending_pos_ >= pending_.size()) {
+    if (sim_->time_ns() >= end_ns) return false;
+    pending_.clear();
+    pending_pos_ = 0;
+    boxes_.clear();
+    sim_->run_until(std::min(sim_->time_ns() + kChunkNs, end_ns), pending_, boxes_);
+  }
+  const size_t n = std::min(max_events, pending_.size() - pending_pos_);
+  const auto first = pending_.begin() + static_cast<std::ptrdiff_t>(pending_pos_);
+  out.assign(first, first + static_cast<std::ptrdiff_t>(n));
+  pending_pos_ += n;
+  return true;
+}
+
+void SimSource::rewind() {
+  sim_ = std::make_unique<Simulator>(config_);
+  pending_.clear();
+  pending_pos_ = 0;
+}
+
+std::string SimSource::name() const {
+  return fmt::format("simulator ({}, seed {}, {} s per pass, {}x{})", origin_, config_.seed,
+                     duration_s_, config_.camera.width, config_.camera.height);
+}
+
+void register_sim_source() {
+  driver::register_source("sim", [](const driver::DriverParams& p) -> std::unique_ptr<driver::EventSource> {
+    SimConfig config = p.file.empty() ? SimConfig{} : load_sim_config(p.file);
+    if (p.sim.seed >= 0) config.seed = static_cast<uint64_t>(p.sim.seed);
+    try {
+      return std::make_unique<SimSource>(config, p.sim.duration_s,
+                                         p.file.empty() ? "built-in defaults" : p.file);
+    } catch (const std::invalid_argument& e) {
+      throw core::ParamError(fmt::format("source = sim: {}", e.what()));
+    }
+  });
+}
+
+}  // namespace evrace::sim

@@ -1,0 +1,53 @@
+#pragma once
+// One handle for the two trainable sparse networks (SparseVgg, RecurrentDetector) so the trainer
+// and the evaluator stream lanes through either in the same way; the recurrent one keeps its
+// per-lane state here and resets a lane at each recording start.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "evrace/events/histogram.hpp"
+#include "evrace/nn/models.hpp"
+#include "evrace/train/recording_windows.hpp"
+
+namespace evrace::train {
+
+// "tiny" (channels 4/8/8/16/16, reduce 16, FC 64: fast experiments and the smoke test) or "paper"
+// (SPEC.md section 3). Throws std::invalid_argument listing the names otherwise.
+nn::ModelConfig model_preset(const std::string& name);
+
+class DetectorModel {
+ public:
+  // architecture: "sparse_vgg" or "recurrent_detector" (std::invalid_argument otherwise).
+  DetectorModel(const std::string& architecture, const nn::ModelConfig& config);
+  // Builds the architecture a model file names and loads it (errors name the file).
+  static DetectorModel load(const std::filesystem::path& path);
+
+  bool recurrent() const { return rnn_ != nullptr; }
+  nn::Model& model() { return *model_; }
+  nn::SparseVgg* vgg() { return vgg_; }
+  nn::RecurrentDetector* rnn() { return rnn_; }
+  const nn::ModelConfig& config() const { return model_->config(); }
+  nn::YoloGeometry geometry() const;
+  nn::RecurrentState& state() { return state_; }
+
+  // One step: one window per lane (batch index = lane); lanes flagged in `starts` get a zero
+  // state first (recurrent only). Returns [lanes x outputs].
+  nn::Tensor forward(const nn::Tensor& input, const std::vector<bool>& starts, const nn::RunOptions& run);
+  // Backward through the recorded steps (VGG: exactly one recorded step per call).
+  void backward(const std::vector<nn::Tensor>& grad_outputs, const nn::RunOptions& run);
+
+ private:
+  std::unique_ptr<nn::Model> model_;
+  nn::SparseVgg* vgg_ = nullptr;
+  nn::RecurrentDetector* rnn_ = nullptr;
+  nn::RecurrentState state_;
+};
+
+// The network input of one window per lane, each placed by its own mapping.
+nn::Tensor make_batch_input(const std::vector<const std::vector<events::Event>*>& windows,
+                            const std::vector<const events::PlaneMapping*>& mappings);
+
+}  // namespace evrace::train

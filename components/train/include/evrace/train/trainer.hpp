@@ -1,0 +1,80 @@
+#pragma once
+// `evrace train`: one stage of the paper's Algorithm 1 (stages.hpp) over an N-AU-DR folder.
+// Lanes (lane_streamer.hpp) give one window per lane per step; the YOLO loss of each step's batch
+// is back-propagated and Adam steps once per update: every step for the non-recurrent network,
+// every `tbptt` steps (truncated BPTT through the recorded steps, state carried detached into the
+// next chunk) for the recurrent one. The per-update loss is the mean of its steps' losses.
+//
+// Writes into the run folder: checkpoint/ (checkpoint.hpp; every `checkpoint_every` updates and
+// at the end), model.evnn (final weights, fp16 parameters if asked), loss.csv + loss.png, and with
+// a val split val.csv (AP per epoch). Deterministic for the same data, options and seed at any
+// thread count (the engine is); resume continues bit-identically.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "evrace/nn/models.hpp"
+#include "evrace/train/checkpoint.hpp"
+#include "evrace/train/evaluator.hpp"
+#include "evrace/train/stages.hpp"
+
+namespace evrace::train {
+
+struct TrainOptions {
+  Stage stage = Stage::kSimVgg;
+  std::filesystem::path data;  // folder with train/ (and val/) splits, or a flat folder of recordings
+  std::filesystem::path out;   // run folder (created)
+  std::filesystem::path init;  // model file, run folder or checkpoint folder (stages that need it)
+  bool freeze_backbone = false;  // recurrent stages: train only the GRU and the head
+  int64_t windows = 0;           // total windows over all lanes; 0: use epochs
+  double epochs = 1.0;
+  double learning_rate = 1e-4;
+  int64_t lr_step_updates = 0;  // multiply the rate by lr_gamma every this many updates (0: constant)
+  double lr_gamma = 0.1;
+  uint64_t seed = 1;
+  int32_t threads = 2;
+  nn::ModelConfig config = nn::ModelConfig::paper();  // ignored when --init fixes it
+  int32_t lanes = 15;
+  int32_t tbptt = 20;
+  WindowOptions window;
+  int64_t checkpoint_every = 0;  // updates; 0: only at the end
+  bool fp16 = false;             // model.evnn parameters stored as fp16
+  bool validate = true;          // AP on the val split after each epoch and at the end
+  uint64_t val_max_windows = 0;  // per recording; 0: all
+  bool resume = false;           // continue from out/checkpoint
+  int64_t stop_after_updates = 0;  // stop early (as if interrupted) after this many updates in total
+};
+
+struct TrainProgress {
+  int64_t update = 0;
+  int64_t updates_total = 0;
+  int64_t windows = 0;
+  int64_t windows_total = 0;
+  int64_t windows_at_start = 0;  // windows done before this session (a resumed run)
+  double loss = 0.0;
+  double epoch = 0.0;
+};
+
+struct TrainResult {
+  std::vector<LossRecord> losses;
+  std::vector<ValRecord> validation;
+  int64_t updates = 0;
+  int64_t updates_total = 0;
+  bool finished = false;  // false when stopped by stop_after_updates
+  nn::ModelConfig config;
+  std::string architecture;
+};
+
+// Throws std::runtime_error / std::invalid_argument with the file or option at fault (no
+// recordings, missing --init, an --init of the wrong architecture, a checkpoint that does not
+// match). `progress` is called after every update.
+TrainResult run_training(const TrainOptions& options, const std::function<void(const TrainProgress&)>& progress = {});
+
+// loss.csv (header + one row per update) and the PNG of total and per-term losses.
+void write_loss_csv(const std::filesystem::path& path, const std::vector<LossRecord>& losses);
+void write_loss_png(const std::filesystem::path& path, const std::vector<LossRecord>& losses);
+
+}  // namespace evrace::train

@@ -1,0 +1,85 @@
+#include "evrace/train/detector_model.hpp"
+
+#include <stdexcept>
+
+#include <fmt/core.h>
+
+#include "evrace/nn/model_file.hpp"
+
+namespace evrace::train {
+
+nn::ModelConfig model_preset(const std::string& name) {
+  if (name == "paper") return nn::ModelConfig::paper();
+  if (name == "tiny") {
+    nn::ModelConfig c;
+    c.channels = {4, 8, 8, 16, 16};
+    c.reduce_channels = 16;
+    c.hidden_features = 64;
+    return c;
+  }
+  throw std::invalid_argument(fmt::format("model config '{}' is not one of: tiny, paper", name));
+}
+
+DetectorModel::DetectorModel(const std::string& architecture, const nn::ModelConfig& config) {
+  if (architecture == "sparse_vgg") {
+    auto m = std::make_unique<nn::SparseVgg>(config);
+    vgg_ = m.get();
+    model_ = std::move(m);
+  } else if (architecture == "recurrent_detector") {
+    auto m = std::make_unique<nn::RecurrentDetector>(config);
+    rnn_ = m.get();
+    model_ = std::move(m);
+  } else {
+    throw std::invalid_argument(
+        fmt::format("architecture '{}' cannot be trained or evaluated here (sparse_vgg, recurrent_detector)", architecture));
+  }
+}
+
+DetectorModel DetectorModel::load(const std::filesystem::path& path) {
+  const nn::ModelFileHeader header = nn::read_model_header(path);
+  if (header.architecture != "sparse_vgg" && header.architecture != "recurrent_detector") {
+    throw std::runtime_error(fmt::format("{}: architecture '{}' is not supported (sparse_vgg, recurrent_detector)",
+                                         path.string(), header.architecture));
+  }
+  DetectorModel m(header.architecture, header.config);
+  nn::load_model(path, m.model());
+  return m;
+}
+
+nn::YoloGeometry DetectorModel::geometry() const {
+  const nn::ModelConfig& c = config();
+  return {c.rows, c.cols, c.grid_rows(), c.grid_cols()};
+}
+
+nn::Tensor DetectorModel::forward(const nn::Tensor& input, const std::vector<bool>& starts, const nn::RunOptions& run) {
+  if (vgg_) return vgg_->forward(input, run);
+  if (!state_.empty() && state_.h.sites->batch_size() != input.batch_size()) state_.reset();
+  for (size_t l = 0; l < starts.size(); ++l) {
+    if (starts[l]) state_.reset_lane(static_cast<int32_t>(l));
+  }
+  return rnn_->forward(input, state_, run);
+}
+
+void DetectorModel::backward(const std::vector<nn::Tensor>& grad_outputs, const nn::RunOptions& run) {
+  if (vgg_) {
+    if (grad_outputs.size() != 1) throw std::logic_error("sparse_vgg backward: one step at a time");
+    vgg_->backward(grad_outputs[0], run);
+    return;
+  }
+  rnn_->backward(grad_outputs, run);
+}
+
+nn::Tensor make_batch_input(const std::vector<const std::vector<events::Event>*>& windows,
+                            const std::vector<const events::PlaneMapping*>& mappings) {
+  if (windows.empty() || windows.size() != mappings.size()) {
+    throw std::invalid_argument("make_batch_input: need one mapping per window");
+  }
+  events::SparseInput in;
+  in.rows = mappings[0]->plane_rows();
+  in.cols = mappings[0]->plane_cols();
+  for (size_t i = 0; i < windows.size(); ++i) events::append_sparse_window(in, *windows[i], *mappings[i]);
+  return nn::make_input_from<events::SparseSite>(static_cast<int32_t>(in.rows), static_cast<int32_t>(in.cols),
+                                                 in.batch_size, in.sites, in.features);
+}
+
+}  // namespace evrace::train

@@ -1,0 +1,286 @@
+#include "evrace/train/trainer.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/core.h>
+
+#include "evrace/nn/model_file.hpp"
+#include "evrace/nn/yolo.hpp"
+#include "evrace/viz/plot.hpp"
+
+namespace evrace::train {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void check_options(const TrainOptions& o) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("evrace train: " + what); };
+  if (o.lanes < 1) bad(fmt::format("--lanes {} must be at least 1", o.lanes));
+  if (o.tbptt < 1) bad(fmt::format("--tbptt {} must be at least 1", o.tbptt));
+  if (o.threads < 1) bad(fmt::format("--threads {} must be at least 1", o.threads));
+  if (!(o.learning_rate > 0.0)) bad(fmt::format("--lr {} must be positive", o.learning_rate));
+  if (!(o.lr_gamma > 0.0)) bad(fmt::format("--lr-gamma {} must be positive", o.lr_gamma));
+  if (o.lr_step_updates < 0) bad(fmt::format("--lr-step {} must not be negative", o.lr_step_updates));
+  if (o.windows < 0) bad(fmt::format("--windows {} must not be negative", o.windows));
+  if (o.windows == 0 && !(o.epochs > 0.0)) bad(fmt::format("--epochs {} must be positive", o.epochs));
+  if (o.out.empty()) bad("--out RUN_DIR is required");
+  if (o.freeze_backbone && !stage_info(o.stage).recurrent) {
+    bad(fmt::format("--freeze-backbone applies to the recurrent stages only, not {}", stage_info(o.stage).name));
+  }
+}
+
+// A model file, a run folder (its model.evnn) or a checkpoint folder (its model.evnn).
+fs::path resolve_init(const fs::path& init) {
+  std::error_code ec;
+  if (fs::is_directory(init, ec)) {
+    for (const fs::path& p : {init / "model.evnn", init / "checkpoint" / "model.evnn"}) {
+      if (fs::is_regular_file(p, ec)) return p;
+    }
+    throw std::runtime_error(fmt::format("--init {}: folder holds neither model.evnn nor checkpoint/model.evnn", init.string()));
+  }
+  if (!fs::is_regular_file(init, ec)) throw std::runtime_error(fmt::format("--init {}: no such file", init.string()));
+  return init;
+}
+
+bool is_backbone(const std::string& name) { return name.rfind("block", 0) == 0 || name.rfind("reduce.", 0) == 0; }
+
+std::string mapping_name(events::PlaneMapping::Mode m) { return m == events::PlaneMapping::Mode::Pad ? "pad" : "resize"; }
+
+ValRecord validate(DetectorModel& model, const std::vector<Recording>& val, const TrainOptions& o, nn::ThreadPool& pool,
+                   int64_t update, double epoch) {
+  // Evaluation runs the network with its own state; the training lanes' state is put back after.
+  const nn::RecurrentState kept = model.state();
+  EvalOptions eo;
+  eo.windows = o.window;
+  eo.max_windows_per_recording = o.val_max_windows;
+  model.state().reset();
+  const EvalReport r = evaluate(model, val, eo, &pool, "val");
+  model.state() = kept;
+  return {update, epoch, r.overall.ap, r.overall.true_positives, r.overall.false_positives};
+}
+
+void write_val_csv(const fs::path& path, const std::vector<ValRecord>& val) {
+  std::ofstream f(path);
+  f << "update,epoch,ap,tp,fp\n";
+  for (const ValRecord& v : val) {
+    f << fmt::format("{},{:.6f},{},{},{}\n", v.update, v.epoch, std::isnan(v.ap) ? "" : fmt::format("{:.9g}", v.ap),
+                     v.true_positives, v.false_positives);
+  }
+  if (!f) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
+}
+
+}  // namespace
+
+void write_loss_csv(const fs::path& path, const std::vector<LossRecord>& losses) {
+  std::ofstream f(path);
+  f << "update,windows,epoch,lr,loss,coord,size,confidence,noobj,class,truth_boxes\n";
+  for (const LossRecord& l : losses) {
+    f << fmt::format("{},{},{:.6f},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", l.update, l.windows, l.epoch,
+                     l.learning_rate, l.total, l.coord, l.size, l.confidence, l.noobj, l.classification, l.truth_boxes);
+  }
+  if (!f) throw std::runtime_error(fmt::format("cannot write {}", path.string()));
+}
+
+void write_loss_png(const fs::path& path, const std::vector<LossRecord>& losses) {
+  std::vector<viz::Series> s(6);
+  const char* names[] = {"total", "coord", "size", "confidence", "noobj", "class"};
+  for (size_t i = 0; i < s.size(); ++i) s[i].name = names[i];
+  for (const LossRecord& l : losses) {
+    const double x = static_cast<double>(l.update);
+    const double v[] = {l.total, l.coord, l.size, l.confidence, l.noobj, l.classification};
+    for (size_t i = 0; i < s.size(); ++i) {
+      s[i].x.push_back(x);
+      s[i].y.push_back(v[i]);
+    }
+  }
+  viz::PlotOptions o;
+  o.title = "YOLO loss per update";
+  o.x_label = "update";
+  o.y_label = "loss (log)";
+  o.log_y = true;
+  if (losses.size() < 2) {
+    o.x_min = 0.0;
+    o.x_max = losses.empty() ? 1.0 : static_cast<double>(losses.back().update) + 1.0;
+  }
+  viz::write_line_plot(path, s, o);
+}
+
+TrainResult run_training(const TrainOptions& o, const std::function<void(const TrainProgress&)>& progress) {
+  check_options(o);
+  const StageInfo& info = stage_info(o.stage);
+  const std::vector<Recording> recordings = scan_recordings(split_folder(o.data, "train"));
+  std::vector<Recording> val;
+  const fs::path val_dir = split_folder(o.data, "val");
+  if (o.validate && !val_dir.empty()) val = scan_recordings(val_dir);
+
+  // The model: from scratch, or from --init (whose file fixes the sizes).
+  const std::string arch = info.recurrent ? "recurrent_detector" : "sparse_vgg";
+  if (info.needs_init && o.init.empty()) {
+    throw std::invalid_argument(fmt::format("evrace train: stage {} needs --init (a trained {} model: {})", info.name,
+                                            info.init_architecture, info.description));
+  }
+  nn::ModelConfig config = o.config;
+  fs::path init;
+  std::string init_arch;
+  if (!o.init.empty()) {
+    init = resolve_init(o.init);
+    const nn::ModelFileHeader header = nn::read_model_header(init);
+    const std::string wanted = info.init_architecture[0] != '\0' ? info.init_architecture : arch;
+    if (header.architecture != wanted) {
+      throw std::runtime_error(fmt::format("--init {}: architecture {}, stage {} needs {}", init.string(),
+                                           header.architecture, info.name, wanted));
+    }
+    config = header.config;
+    init_arch = header.architecture;
+  }
+  DetectorModel model(arch, config);
+  model.model().initialize(o.seed);
+  if (!init.empty()) {
+    if (init_arch != arch) {
+      DetectorModel source = DetectorModel::load(init);
+      nn::carry_over_weights(*source.vgg(), *model.rnn());
+    } else {
+      nn::load_model(init, model.model());
+    }
+  }
+
+  std::vector<nn::Parameter> trained;
+  for (const nn::Parameter& p : model.model().parameters()) {
+    if (!(o.freeze_backbone && is_backbone(p.name))) trained.push_back(p);
+  }
+  nn::Adam adam(trained, {o.learning_rate});
+
+  LaneStreamer streamer(recordings, o.lanes, o.seed, o.window);
+  const int64_t steps_per_update = info.recurrent ? o.tbptt : 1;
+  const int64_t epoch_windows = static_cast<int64_t>(streamer.total_windows());
+  const int64_t wanted_windows =
+      o.windows > 0 ? o.windows : std::max<int64_t>(1, std::llround(o.epochs * static_cast<double>(epoch_windows)));
+  const int64_t steps_total = (wanted_windows + o.lanes - 1) / o.lanes;
+  const int64_t updates_total = (steps_total + steps_per_update - 1) / steps_per_update;
+
+  CheckpointMeta meta;
+  meta.stage = info.name;
+  meta.architecture = arch;
+  meta.config = config;
+  meta.seed = o.seed;
+  meta.lanes = o.lanes;
+  meta.tbptt = static_cast<int32_t>(steps_per_update);
+  meta.window_events = o.window.window_events;
+  meta.mapping = mapping_name(o.window.mapping);
+  meta.freeze_backbone = o.freeze_backbone;
+  for (const Recording& r : recordings) meta.recordings.push_back(r.stem);
+
+  fs::create_directories(o.out);
+  const fs::path checkpoint_dir = o.out / "checkpoint";
+  if (o.resume) {
+    const CheckpointMeta saved = read_checkpoint_meta(checkpoint_dir);
+    check_resumable(saved, meta, checkpoint_dir);
+    load_checkpoint_state(checkpoint_dir, model, adam);
+    streamer.restore(saved.positions);
+    meta.update = saved.update;
+    meta.step = saved.step;
+    meta.losses = saved.losses;
+    meta.validation = saved.validation;
+  } else if (fs::exists(checkpoint_dir)) {
+    throw std::runtime_error(fmt::format("{} already exists: pass --resume to continue it, or choose another --out",
+                                         checkpoint_dir.string()));
+  }
+
+  nn::ThreadPool pool(o.threads);
+  const nn::RunOptions run{true, true, &pool};
+  const nn::YoloGeometry geometry = model.geometry();
+  const double windows_per_epoch = static_cast<double>(epoch_windows);
+  auto epoch_at = [&](int64_t step) { return static_cast<double>(step * o.lanes) / windows_per_epoch; };
+  double next_val_epoch = std::floor(epoch_at(meta.step)) + 1.0;
+
+  auto save = [&] {
+    meta.positions = streamer.positions();
+    save_checkpoint(checkpoint_dir, model, adam, meta);
+    write_loss_csv(o.out / "loss.csv", meta.losses);
+    if (!meta.validation.empty()) write_val_csv(o.out / "val.csv", meta.validation);
+  };
+
+  LaneBatch batch;
+  std::vector<nn::Tensor> grads;
+  std::vector<std::vector<nn::Box>> truth(static_cast<size_t>(o.lanes));
+  bool stopped = false;
+  const int64_t windows_at_start = meta.step * o.lanes;
+  while (meta.update < updates_total) {
+    if (o.stop_after_updates > 0 && meta.update >= o.stop_after_updates) {
+      stopped = true;
+      break;
+    }
+    model.model().zero_grad();
+    grads.clear();
+    LossRecord rec;
+    for (int64_t s = 0; s < steps_per_update; ++s) {
+      streamer.next(batch);
+      std::vector<const std::vector<events::Event>*> windows;
+      for (size_t l = 0; l < batch.windows.size(); ++l) {
+        windows.push_back(&batch.windows[l].events);
+        truth[l] = batch.windows[l].labels;
+      }
+      const nn::Tensor x = make_batch_input(windows, batch.mappings);
+      nn::Tensor y = model.forward(x, batch.starts, run);
+      const nn::YoloLoss loss = nn::yolo_loss(y.values.cast<double>(), truth, geometry);
+      y.values = (loss.gradient / static_cast<double>(steps_per_update)).cast<float>();
+      if (model.recurrent()) {
+        grads.push_back(std::move(y));
+      } else {
+        model.backward({y}, run);
+      }
+      const double k = static_cast<double>(steps_per_update);
+      rec.total += loss.total / k;
+      rec.coord += loss.coord / k;
+      rec.size += loss.size / k;
+      rec.confidence += loss.confidence / k;
+      rec.noobj += loss.noobj / k;
+      rec.classification += loss.classification / k;
+      rec.truth_boxes += loss.truth_boxes;
+      ++meta.step;
+    }
+    if (model.recurrent()) model.backward(grads, run);
+    const double lr = o.lr_step_updates > 0
+                          ? o.learning_rate * std::pow(o.lr_gamma, static_cast<double>(meta.update / o.lr_step_updates))
+                          : o.learning_rate;
+    adam.set_learning_rate(lr);
+    adam.step();
+    ++meta.update;
+    rec.update = meta.update;
+    rec.windows = meta.step * o.lanes;
+    rec.epoch = epoch_at(meta.step);
+    rec.learning_rate = lr;
+    meta.losses.push_back(rec);
+    if (progress) {
+      progress({meta.update, updates_total, rec.windows, updates_total * steps_per_update * o.lanes, windows_at_start,
+                rec.total, rec.epoch});
+    }
+    if (!val.empty() && rec.epoch >= next_val_epoch) {
+      meta.validation.push_back(validate(model, val, o, pool, meta.update, rec.epoch));
+      next_val_epoch = std::floor(rec.epoch) + 1.0;
+    }
+    if (o.checkpoint_every > 0 && meta.update % o.checkpoint_every == 0) save();
+  }
+  const bool finished = !stopped;
+  if (finished && !val.empty() && (meta.validation.empty() || meta.validation.back().update != meta.update)) {
+    meta.validation.push_back(validate(model, val, o, pool, meta.update, epoch_at(meta.step)));
+  }
+  save();
+  write_loss_png(o.out / "loss.png", meta.losses);
+  if (finished) nn::save_model(o.out / "model.evnn", model.model(), o.fp16 ? nn::StorageType::kFloat16 : nn::StorageType::kFloat32);
+
+  TrainResult result;
+  result.losses = meta.losses;
+  result.validation = meta.validation;
+  result.updates = meta.update;
+  result.updates_total = updates_total;
+  result.finished = finished;
+  result.config = config;
+  result.architecture = arch;
+  return result;
+}
+
+}  // namespace evrace::train

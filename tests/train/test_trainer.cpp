@@ -1,0 +1,156 @@
+// Training runs on a small synthetic data set: determinism, exact resume, stage rules and errors
+// (trainer.hpp, checkpoint.hpp).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "evrace/nn/model_file.hpp"
+#include "evrace/train/trainer.hpp"
+#include "synthetic_dataset.hpp"
+
+namespace evrace::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct TrainerFixture : ::testing::Test {
+  static void SetUpTestSuite() {
+    data = new fs::path(testing::fresh_temp_dir("trainer_data"));
+    testing::SyntheticOptions o;
+    o.duration_us = 30'000;  // 6,000 events = 3 windows of 2,000
+    testing::write_synthetic_dataset(*data, 4, 1, 0, o);
+  }
+  static void TearDownTestSuite() { delete data; }
+
+  static TrainOptions tiny(Stage stage, const std::string& run) {
+    TrainOptions o;
+    o.stage = stage;
+    o.data = *data;
+    o.out = testing::fresh_temp_dir(run);
+    o.config = model_preset("tiny");
+    o.lanes = 3;
+    o.tbptt = 2;
+    o.window.window_events = 2'000;
+    o.windows = 36;
+    o.learning_rate = 1e-3;
+    o.threads = 2;
+    o.seed = 5;
+    return o;
+  }
+  static fs::path* data;
+};
+fs::path* TrainerFixture::data = nullptr;
+
+TEST_F(TrainerFixture, GivenTheSameSeed_WhenTrainedTwice_ThenLossCsvAndModelAreIdentical) {
+  const TrainOptions a = tiny(Stage::kRealOnlyRnn, "det_a");
+  TrainOptions b = tiny(Stage::kRealOnlyRnn, "det_b");
+  b.threads = 1;  // the engine is bit-identical at any thread count
+  const TrainResult ra = run_training(a);
+  run_training(b);
+  EXPECT_TRUE(ra.finished);
+  EXPECT_EQ(ra.updates, 6);  // 36 windows / 3 lanes / 2 steps
+  EXPECT_EQ(slurp(a.out / "loss.csv"), slurp(b.out / "loss.csv"));
+  EXPECT_EQ(slurp(a.out / "model.evnn"), slurp(b.out / "model.evnn"));
+  EXPECT_TRUE(fs::exists(a.out / "loss.png"));
+  EXPECT_TRUE(fs::exists(a.out / "val.csv"));
+}
+
+TEST_F(TrainerFixture, GivenAStoppedRun_WhenResumed_ThenItEqualsTheUninterruptedRun) {
+  const TrainOptions full = tiny(Stage::kRealOnlyRnn, "resume_full");
+  run_training(full);
+  TrainOptions part = tiny(Stage::kRealOnlyRnn, "resume_part");
+  part.stop_after_updates = 3;
+  const TrainResult stopped = run_training(part);
+  EXPECT_FALSE(stopped.finished);
+  EXPECT_EQ(stopped.updates, 3);
+  EXPECT_FALSE(fs::exists(part.out / "model.evnn"));
+  part.stop_after_updates = 0;
+  part.resume = true;
+  const TrainResult resumed = run_training(part);
+  EXPECT_TRUE(resumed.finished);
+  EXPECT_EQ(slurp(full.out / "loss.csv"), slurp(part.out / "loss.csv"));
+  EXPECT_EQ(slurp(full.out / "model.evnn"), slurp(part.out / "model.evnn"));
+}
+
+TEST_F(TrainerFixture, GivenACheckpointOfAnotherSeed_WhenResumed_ThenTheErrorNamesTheKey) {
+  TrainOptions o = tiny(Stage::kSimVgg, "resume_mismatch");
+  o.windows = 6;
+  run_training(o);
+  o.resume = true;
+  o.seed = 6;
+  const std::string err = error_of([&] { run_training(o); });
+  EXPECT_NE(err.find("seed"), std::string::npos) << err;
+  o.seed = 5;
+  o.config.hidden_features = 32;
+  EXPECT_NE(error_of([&] { run_training(o); }).find("config"), std::string::npos);
+  o.resume = false;
+  EXPECT_NE(error_of([&] { run_training(o); }).find("--resume"), std::string::npos);
+}
+
+TEST_F(TrainerFixture, GivenAStageThatNeedsInit_WhenStartedWithoutOne_ThenTheErrorSaysSo) {
+  const std::string err = error_of([&] { run_training(tiny(Stage::kRealVgg, "noinit")); });
+  EXPECT_NE(err.find("--init"), std::string::npos) << err;
+  TrainOptions freeze = tiny(Stage::kSimVgg, "freeze_vgg");
+  freeze.freeze_backbone = true;
+  EXPECT_NE(error_of([&] { run_training(freeze); }).find("--freeze-backbone"), std::string::npos);
+}
+
+TEST_F(TrainerFixture, GivenTheStages_WhenChained_ThenWeightsCarryOverAndAFrozenBackboneStaysPut) {
+  TrainOptions s1 = tiny(Stage::kSimVgg, "chain_sim");
+  s1.windows = 6;
+  run_training(s1);
+  TrainOptions s2 = tiny(Stage::kRealVgg, "chain_real");
+  s2.windows = 6;
+  s2.init = s1.out;  // a run folder: its model.evnn
+  run_training(s2);
+  // Stage 3 with an init of the wrong architecture: a recurrent model instead of the VGG.
+  TrainOptions src = tiny(Stage::kRealOnlyRnn, "chain_rnn_src");
+  src.windows = 6;
+  run_training(src);
+  TrainOptions wrong = tiny(Stage::kRnnTransfer, "chain_wrong");
+  wrong.init = src.out;
+  wrong.windows = 6;
+  EXPECT_NE(error_of([&] { run_training(wrong); }).find("architecture"), std::string::npos);
+
+  TrainOptions s3 = tiny(Stage::kRnnTransfer, "chain_rnn");
+  s3.windows = 12;
+  s3.init = s2.out / "model.evnn";
+  s3.freeze_backbone = true;
+  const TrainResult r3 = run_training(s3);
+  EXPECT_EQ(r3.architecture, "recurrent_detector");
+  DetectorModel before = DetectorModel::load(s2.out / "model.evnn");
+  DetectorModel after = DetectorModel::load(s3.out / "model.evnn");
+  auto find = [](nn::Model& m, const std::string& name) {
+    for (const nn::Parameter& p : m.parameters())
+      if (p.name == name) return *p.value;
+    return nn::Matrix();
+  };
+  EXPECT_TRUE(find(before.model(), "block1.conv1.weight") == find(after.model(), "block1.conv1.weight"));
+  EXPECT_FALSE(find(before.model(), "head.fc2.weight") == find(after.model(), "head.fc2.weight"));
+}
+
+TEST_F(TrainerFixture, GivenAFolderWithoutRecordings_WhenTrained_ThenTheErrorNamesIt) {
+  TrainOptions o = tiny(Stage::kSimVgg, "empty_data");
+  o.data = testing::fresh_temp_dir("empty_data_in");
+  EXPECT_NE(error_of([&] { run_training(o); }).find(o.data.string()), std::string::npos);
+}
+
+}  // namespace
+}  // namespace evrace::train

@@ -1,0 +1,12 @@
+# test_viz: images and plots (evrace_viz). One file per part, globbed.
+if(TARGET evrace_viz)
+  file(GLOB EVRACE_VIZ_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+  if(EVRACE_VIZ_TESTS)
+    add_executable(test_viz ${EVRACE_VIZ_TESTS})
+    target_link_libraries(test_viz PRIVATE evrace_viz GTest::gtest_main)
+    target_include_directories(test_viz SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(test_viz PRIVATE ${OpenCV_LIBS})
+    evrace_warnings(test_viz)
+    gtest_discover_tests(test_viz DISCOVERY_TIMEOUT 60)
+  endif()
+endif()

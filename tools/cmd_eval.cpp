@@ -1,0 +1,115 @@
+// `evrace eval`: average precision of one or more detector models over a data set folder, with
+// the paper's Table I (per light level) and Table II (AP/TP/FP per model) (SPEC.md section 7).
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "evrace/nn/allocator_tuning.hpp"
+#include "evrace/train/reports.hpp"
+#include "progress.hpp"
+
+namespace evrace::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace tr = evrace::train;
+
+struct EvalCli {
+  std::vector<std::string> models;
+  std::string data;
+  double threshold = 0.3;
+  double nms = 0.1;
+  bool reference_compatible = false;
+  std::string json;
+  std::string pr_png;
+  size_t window_events = 10'000;
+  std::string mapping = "pad";
+  uint64_t max_windows = 0;
+  int threads = 2;
+  bool per_recording = false;
+  bool progress = false;
+  bool no_progress = false;
+};
+
+void run(const EvalCli& c) {
+  // A data set root evaluates its test/ split; any other folder is used as it is.
+  const fs::path folder = fs::is_directory(fs::path(c.data) / "test") ? fs::path(c.data) / "test" : fs::path(c.data);
+  const std::vector<tr::Recording> recordings = tr::scan_recordings(folder);
+  tr::EvalOptions o;
+  o.confidence_threshold = c.threshold;
+  o.nms_iou_threshold = c.nms;
+  o.reference_compatible = c.reference_compatible;
+  o.windows.window_events = c.window_events;
+  o.windows.mapping = c.mapping == "resize" ? events::PlaneMapping::Mode::NearestResize : events::PlaneMapping::Mode::Pad;
+  o.max_windows_per_recording = c.max_windows;
+  nn::tune_allocator_for_inference();
+  nn::ThreadPool pool(c.threads);
+
+  uint64_t total = 0;
+  for (const tr::Recording& r : recordings) {
+    const uint64_t n = tr::count_windows(r, c.window_events);
+    total += c.max_windows > 0 ? std::min(n, c.max_windows) : n;
+  }
+  std::vector<tr::EvalReport> reports;
+  for (const std::string& path : c.models) {
+    tr::DetectorModel model = tr::DetectorModel::load(path);
+    const std::string label = fs::path(path).parent_path().filename().string().empty()
+                                  ? fs::path(path).filename().string()
+                                  : fs::path(path).parent_path().filename().string() + "/" + fs::path(path).filename().string();
+    ProgressBar bar(fmt::format("eval {}", label), total, ProgressBar::Unit::Items,
+                    progress_mode(c.progress, c.no_progress), stderr, "windows");
+    reports.push_back(tr::evaluate(model, recordings, o, &pool, label, [&](uint64_t done) { bar.update(done); }));
+    bar.finish();
+  }
+  fmt::print("{} recordings in {}, {}\n", recordings.size(), folder.string(),
+             c.reference_compatible ? "reference-compatible (ranked by class logit, windows without truth not scored)"
+                                    : "every window scored, ranked by confidence");
+  if (c.per_recording) {
+    for (const tr::EvalReport& r : reports) fmt::print("{}\n", tr::recording_table(r));
+  }
+  fmt::print("{}\n{}", tr::table_one(reports), tr::table_two(reports));
+  if (!c.json.empty()) {
+    std::ofstream f(c.json);
+    f << tr::report_json(reports, o) << "\n";
+    if (!f) throw std::runtime_error(fmt::format("cannot write {}", c.json));
+    fmt::print("wrote {}\n", c.json);
+  }
+  if (!c.pr_png.empty()) {
+    tr::write_pr_curves(c.pr_png, reports);
+    fmt::print("wrote {}\n", c.pr_png);
+  }
+}
+
+}  // namespace
+
+void register_eval(CLI::App& app) {
+  auto c = std::make_shared<EvalCli>();
+  CLI::App* cmd = app.add_subcommand("eval", "Average precision (VOC, IoU 0.5) of detector models over recordings");
+  cmd->add_option("--model", c->models, "Model file (.evnn); repeat for a Table II comparison")->required();
+  cmd->add_option("--data", c->data, "Folder of recordings (a data set root: its test/ split)")->required();
+  cmd->add_option("--threshold", c->threshold, "Keep boxes with confidence above this (default 0.3)");
+  cmd->add_option("--nms", c->nms, "NMS IoU threshold (default 0.1)");
+  cmd->add_flag("--reference-compatible", c->reference_compatible,
+                "Reproduce the reference code: rank by the raw class logit, skip windows without truth");
+  cmd->add_option("--json", c->json, "Write the full report (per model, light level and recording) as JSON");
+  cmd->add_option("--pr-png", c->pr_png, "Write the precision/recall curves as PNG");
+  cmd->add_option("--window-events", c->window_events, "Events per window (default 10000)")->check(CLI::PositiveNumber);
+  cmd->add_option("--mapping", c->mapping, "Sensor to network plane: pad (default) or resize")
+      ->check(CLI::IsMember({"pad", "resize"}));
+  cmd->add_option("--max-windows", c->max_windows, "At most N windows per recording (0: all)");
+  cmd->add_option("--threads", c->threads, "Engine threads (default 2)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--per-recording", c->per_recording, "Also print AP/TP/FP per recording");
+  cmd->add_flag("--progress", c->progress, "Show the progress bar even when stderr is not a terminal");
+  cmd->add_flag("--no-progress", c->no_progress, "Never show the progress bar");
+  cmd->callback([c] { run(*c); });
+}
+
+}  // namespace evrace::tools

@@ -1,0 +1,166 @@
+// `evrace train`: one stage of the paper's training recipe (components/train, SPEC.md section 5).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "evrace/nn/allocator_tuning.hpp"
+#include "evrace/train/trainer.hpp"
+#include "progress.hpp"
+
+namespace evrace::tools {
+
+namespace {
+
+namespace tr = evrace::train;
+
+struct TrainCli {
+  std::string stage;
+  std::string data;
+  std::string out;
+  std::string init;
+  bool freeze_backbone = false;
+  int64_t windows = 0;
+  double epochs = 1.0;
+  double lr = 1e-4;
+  int64_t lr_step = 0;
+  double lr_gamma = 0.1;
+  uint64_t seed = 1;
+  int threads = 2;
+  std::string config = "paper";
+  int lanes = 15;
+  int tbptt = 20;
+  size_t window_events = 10'000;
+  std::string mapping = "pad";
+  int64_t checkpoint_every = 100;
+  bool fp16 = false;
+  bool no_val = false;
+  uint64_t val_windows = 0;
+  bool resume = false;
+  int64_t stop_after = 0;
+  bool progress = false;
+  bool no_progress = false;
+};
+
+// The bar of tools/progress.hpp with the current loss in its label; redrawn at most 10 times a second.
+class TrainBar {
+ public:
+  TrainBar(std::string stage, ProgressBar::Mode mode)
+      : stage_(std::move(stage)),
+        enabled_(mode == ProgressBar::Mode::Always || (mode == ProgressBar::Mode::Auto && isatty(fileno(stderr)))),
+        start_(std::chrono::steady_clock::now()) {}
+  void update(const tr::TrainProgress& p) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (p.update < p.updates_total && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const std::string label = fmt::format("{} update {}/{} loss {:.4f} epoch {:.2f}", stage_, p.update, p.updates_total,
+                                          p.loss, p.epoch);
+    // Rates and ETA count the windows of this session only (a resumed run starts part-way).
+    const uint64_t done = static_cast<uint64_t>(p.windows - p.windows_at_start);
+    const uint64_t total = static_cast<uint64_t>(p.windows_total - p.windows_at_start);
+    std::string line = ProgressBar::render(label, done, total, ProgressBar::Unit::Items, "windows", elapsed);
+    if (line.size() < width_) line.append(width_ - line.size(), ' ');
+    width_ = line.size();
+    std::fprintf(stderr, "\r%s", line.c_str());
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (enabled_ && width_ > 0) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::string stage_;
+  bool enabled_;
+  std::chrono::steady_clock::time_point start_, last_;
+  size_t width_ = 0;
+};
+
+void run(const TrainCli& c) {
+  tr::TrainOptions o;
+  o.stage = tr::parse_stage(c.stage);
+  o.data = c.data;
+  o.out = c.out;
+  o.init = c.init;
+  o.freeze_backbone = c.freeze_backbone;
+  o.windows = c.windows;
+  o.epochs = c.epochs;
+  o.learning_rate = c.lr;
+  o.lr_step_updates = c.lr_step;
+  o.lr_gamma = c.lr_gamma;
+  o.seed = c.seed;
+  o.threads = c.threads;
+  o.config = tr::model_preset(c.config);
+  o.lanes = c.lanes;
+  o.tbptt = c.tbptt;
+  o.window.window_events = c.window_events;
+  o.window.mapping = c.mapping == "resize" ? events::PlaneMapping::Mode::NearestResize : events::PlaneMapping::Mode::Pad;
+  o.checkpoint_every = c.checkpoint_every;
+  o.fp16 = c.fp16;
+  o.validate = !c.no_val;
+  o.val_max_windows = c.val_windows;
+  o.resume = c.resume;
+  o.stop_after_updates = c.stop_after;
+  nn::tune_allocator_for_inference();
+
+  TrainBar bar(c.stage, progress_mode(c.progress, c.no_progress));
+  const auto t0 = std::chrono::steady_clock::now();
+  const tr::TrainResult r = run_training(o, [&](const tr::TrainProgress& p) { bar.update(p); });
+  bar.finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const int64_t windows = r.losses.empty() ? 0 : r.losses.back().windows;
+  fmt::print("{} ({}): {} of {} updates, {} windows, {:.1f} s", c.stage, r.architecture, r.updates, r.updates_total,
+             windows, seconds);
+  if (!r.losses.empty()) fmt::print(", loss {:.4f} -> {:.4f}", r.losses.front().total, r.losses.back().total);
+  fmt::print("\n");
+  if (!r.validation.empty()) {
+    const tr::ValRecord& v = r.validation.back();
+    fmt::print("validation AP {} (TP {}, FP {}) at epoch {:.2f}\n", std::isnan(v.ap) ? "-" : fmt::format("{:.3f}", v.ap),
+               v.true_positives, v.false_positives, v.epoch);
+  }
+  fmt::print("wrote {}/{{checkpoint/, loss.csv, loss.png{}}}\n", c.out, r.finished ? ", model.evnn" : "");
+}
+
+}  // namespace
+
+void register_train(CLI::App& app) {
+  auto c = std::make_shared<TrainCli>();
+  CLI::App* cmd = app.add_subcommand(
+      "train", "Train one stage of the paper's recipe (sim-vgg -> real-vgg -> rnn-transfer; real-only-vgg/-rnn)");
+  cmd->add_option("--stage", c->stage, "Stage: " + tr::stage_names())->required();
+  cmd->add_option("--data", c->data, "Data set folder (train/ and optional val/ splits, or a flat folder)")->required();
+  cmd->add_option("--out", c->out, "Run folder: checkpoint/, model.evnn, loss.csv, loss.png, val.csv")->required();
+  cmd->add_option("--init", c->init, "Start from this model file / run folder / checkpoint folder (real-vgg, rnn-transfer)");
+  cmd->add_flag("--freeze-backbone", c->freeze_backbone, "Recurrent stages: train only the GRU and the head");
+  cmd->add_option("--windows", c->windows, "Windows to train on, over all lanes (overrides --epochs)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--epochs", c->epochs, "Epochs over the training split (default 1)");
+  cmd->add_option("--lr", c->lr, "Adam learning rate (default 1e-4)");
+  cmd->add_option("--lr-step", c->lr_step, "Multiply the learning rate by --lr-gamma every N updates (0: constant)");
+  cmd->add_option("--lr-gamma", c->lr_gamma, "Factor of the step schedule (default 0.1)");
+  cmd->add_option("--seed", c->seed, "Seed of the initialisation and the lane order (default 1)");
+  cmd->add_option("--threads", c->threads, "Engine threads (default 2)")->check(CLI::PositiveNumber);
+  cmd->add_option("--config", c->config, "Network size when not fixed by --init: tiny or paper (default paper)")
+      ->check(CLI::IsMember({"tiny", "paper"}));
+  cmd->add_option("--lanes", c->lanes, "Parallel lanes = batch size (default 15)")->check(CLI::PositiveNumber);
+  cmd->add_option("--tbptt", c->tbptt, "Recurrent stages: windows per truncated-BPTT chunk (default 20)")->check(CLI::PositiveNumber);
+  cmd->add_option("--window-events", c->window_events, "Events per window (default 10000)")->check(CLI::PositiveNumber);
+  cmd->add_option("--mapping", c->mapping, "Sensor to network plane: pad (default) or resize (the reference's stretch)")
+      ->check(CLI::IsMember({"pad", "resize"}));
+  cmd->add_option("--checkpoint-every", c->checkpoint_every, "Write the checkpoint every N updates (default 100; 0: at the end only)");
+  cmd->add_flag("--fp16", c->fp16, "Store the final model.evnn parameters as fp16");
+  cmd->add_flag("--no-val", c->no_val, "Skip the validation AP after each epoch");
+  cmd->add_option("--val-windows", c->val_windows, "Validation: at most N windows per recording (0: all)");
+  cmd->add_flag("--resume", c->resume, "Continue the run in --out from its checkpoint (same stage, sizes, seed, data)");
+  cmd->add_option("--stop-after", c->stop_after, "Stop (with a checkpoint) after N updates in total, to resume later");
+  cmd->add_flag("--progress", c->progress, "Show the progress bar even when stderr is not a terminal");
+  cmd->add_flag("--no-progress", c->no_progress, "Never show the progress bar");
+  cmd->callback([c] { run(*c); });
+}
+
+}  // namespace evrace::tools
