@@ -71,7 +71,7 @@ Matrix conv_same(const Plane& x, const Matrix& weight, const Matrix* bias, Threa
       const Eigen::Index shift = (k / 3 - 1) * pc + (k % 3 - 1);
       if (vector) {
         for (Eigen::Index j = 0; j < n; ++j) a_rows[j] = &padded(first + lo + shift + j, 0);
-        detail::row_gemm_avx2(n, cin, cout, a_rows.data(), weight.data() + k * cin * cout, cout, c_rows.data());
+        detail::row_gemm(n, cin, cout, a_rows.data(), weight.data() + k * cin * cout, cout, c_rows.data());
       } else {
         acc.noalias() += padded.middleRows(first + lo + shift, n) * weight.middleRows(k * cin, cin);
       }
@@ -129,7 +129,7 @@ Plane conv_stride2(const Plane& x, const Matrix& weight, ThreadPool* pool, Dense
         }
       }
       if (vector) {
-        detail::row_gemm_avx2(m, cin, cout, a_rows.data(), weight.data() + k * cin * cout, cout, c_rows.data());
+        detail::row_gemm(m, cin, cout, a_rows.data(), weight.data() + k * cin * cout, cout, c_rows.data());
       } else {
         out.values.middleRows(lo, m).noalias() += gathered * weight.middleRows(k * cin, cin);
       }

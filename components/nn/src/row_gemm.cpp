@@ -6,6 +6,7 @@
 
 #include <immintrin.h>
 
+#include <algorithm>
 #include <atomic>
 
 #include "evrace/nn/kernels.hpp"
@@ -19,16 +20,40 @@ bool cpu_has_avx2_fma() {
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
 
-std::atomic<bool>& vector_flag() {
-  static std::atomic<bool> flag{cpu_has_avx2_fma()};
+bool cpu_has_avx512() { return cpu_has_avx2_fma() && __builtin_cpu_supports("avx512f"); }
+
+std::atomic<int>& level_flag() {
+  static std::atomic<int> flag{static_cast<int>(widest_kernel_set())};
   return flag;
 }
 
 }  // namespace
 
+KernelSet widest_kernel_set() {
+  if (cpu_has_avx512()) return KernelSet::kAvx512;
+  return cpu_has_avx2_fma() ? KernelSet::kAvx2 : KernelSet::kPortable;
+}
+
+bool kernel_set_supported(KernelSet set) { return static_cast<int>(set) <= static_cast<int>(widest_kernel_set()); }
+
+void set_kernel_set(KernelSet set) {
+  const int level = std::min(static_cast<int>(set), static_cast<int>(widest_kernel_set()));
+  level_flag().store(std::max(level, 0));
+}
+
+KernelSet active_kernel_set() { return static_cast<KernelSet>(level_flag().load(std::memory_order_relaxed)); }
+
+const char* kernel_set_name(KernelSet set) {
+  switch (set) {
+    case KernelSet::kAvx512: return "avx512";
+    case KernelSet::kAvx2: return "avx2";
+    default: return "portable";
+  }
+}
+
 bool vector_kernels_supported() { return cpu_has_avx2_fma(); }
-void set_vector_kernels(bool enabled) { vector_flag().store(enabled && cpu_has_avx2_fma()); }
-bool vector_kernels_active() { return vector_flag().load(std::memory_order_relaxed); }
+void set_vector_kernels(bool enabled) { set_kernel_set(enabled ? widest_kernel_set() : KernelSet::kPortable); }
+bool vector_kernels_active() { return active_kernel_set() != KernelSet::kPortable; }
 
 namespace detail {
 
@@ -140,6 +165,24 @@ __attribute__((target("avx2,fma"))) void row_gemm_avx2(int64_t m, int64_t k, int
   int64_t col = 0;
   for (; col + 16 <= n; col += 16) column_panel<2>(m, k, a_rows, b, ldb, c_rows, col);
   if (col < n) column_panel<1>(m, k, a_rows, b, ldb, c_rows, col);  // n % 16 == 8
+}
+
+void row_gemm(int64_t m, int64_t k, int64_t n, const float* const* a_rows, const float* b, int64_t ldb,
+              float* const* c_rows) {
+  if (active_kernel_set() == KernelSet::kAvx512) {
+    row_gemm_avx512(m, k, n, a_rows, b, ldb, c_rows);
+  } else {
+    row_gemm_avx2(m, k, n, a_rows, b, ldb, c_rows);
+  }
+}
+
+void row_gemm_at(int64_t pairs, int64_t m, int64_t n, const float* const* a_rows, const float* const* b_rows, float* c,
+                 int64_t ldc) {
+  if (active_kernel_set() == KernelSet::kAvx512) {
+    row_gemm_at_avx512(pairs, m, n, a_rows, b_rows, c, ldc);
+  } else {
+    row_gemm_at_avx2(pairs, m, n, a_rows, b_rows, c, ldc);
+  }
 }
 
 }  // namespace detail

@@ -5,7 +5,8 @@
 // gather or scatter copies. Each output element is summed over kk in order, with FMA, in a
 // register, then added to C once: the result depends on the shapes only.
 //
-// AVX2/FMA only (compiled with a target attribute, dispatched at run time): callers check
+// AVX2/FMA and AVX-512F versions (compiled with target attributes, dispatched at run time by
+// row_gemm / row_gemm_at on active_kernel_set()); they give identical bits. Callers check
 // vector_kernels_active() and otherwise use their portable Eigen path. n must be a multiple of 8.
 
 #include <cstdint>
@@ -20,5 +21,16 @@ void row_gemm_avx2(int64_t m, int64_t k, int64_t n, const float* const* a_rows, 
 // pointers. Summed over j in order, in registers, added to C once. n must be a multiple of 8.
 void row_gemm_at_avx2(int64_t pairs, int64_t m, int64_t n, const float* const* a_rows, const float* const* b_rows,
                       float* c, int64_t ldc);
+
+void row_gemm_avx512(int64_t m, int64_t k, int64_t n, const float* const* a_rows, const float* b, int64_t ldb,
+                     float* const* c_rows);
+void row_gemm_at_avx512(int64_t pairs, int64_t m, int64_t n, const float* const* a_rows, const float* const* b_rows,
+                        float* c, int64_t ldc);
+
+// The active kernel set's version (vector_kernels_active() must hold).
+void row_gemm(int64_t m, int64_t k, int64_t n, const float* const* a_rows, const float* b, int64_t ldb,
+              float* const* c_rows);
+void row_gemm_at(int64_t pairs, int64_t m, int64_t n, const float* const* a_rows, const float* const* b_rows, float* c,
+                 int64_t ldc);
 
 }  // namespace evrace::nn::detail

@@ -118,7 +118,7 @@ void offset_row_gemms(const std::vector<int32_t>* key, const std::vector<int32_t
       a_rows[j] = a_base + Eigen::Index{other[k][first + static_cast<size_t>(j)]} * cin;
       c_rows[j] = c_base + Eigen::Index{key[k][first + static_cast<size_t>(j)]} * ldc;
     }
-    row_gemm_avx2(m, cin, nc, a_rows, weight_of(k), ldb, c_rows);
+    row_gemm(m, cin, nc, a_rows, weight_of(k), ldb, c_rows);
   }
 }
 
@@ -219,7 +219,7 @@ void rulebook_conv_backward_weight(const Rulebook& rules, const Matrix& in,
         a_rows[j] = in.data() + Eigen::Index{rules.in_idx[k][j]} * cin;
         b_rows[j] = grad_out.data() + Eigen::Index{rules.out_idx[k][j]} * cout;
       }
-      row_gemm_at_avx2(pairs, cin, cout, a_rows.data(), b_rows.data(), grad_weight.data() + k * cin * cout, cout);
+      row_gemm_at(pairs, cin, cout, a_rows.data(), b_rows.data(), grad_weight.data() + k * cin * cout, cout);
       return;
     }
     const Eigen::Index block = std::min<Eigen::Index>(pairs, kSitesPerTask);
