@@ -10,7 +10,8 @@ add_executable(test_sim
   test_event_model.cpp
   test_event_noise.cpp
   test_simulator.cpp
-  test_dataset.cpp)
+  test_dataset.cpp
+  test_simd_paths.cpp)
 target_link_libraries(test_sim PRIVATE evrace_sim nlohmann_json::nlohmann_json GTest::gtest_main)
 evrace_warnings(test_sim)
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60)

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "sse_math.hpp"
+
 namespace evrace::sim {
 
 namespace {
@@ -248,26 +250,69 @@ void EventModel::step(const float* intensity, int64_t t_ns, std::vector<events::
   const float a_max = static_cast<float>(2.0 * std::numbers::pi * config_.cutoff_hz * dt);
   const float inv_bright = static_cast<float>(1.0 / config_.cutoff_bright_dn);
   const float min_ratio = static_cast<float>(config_.cutoff_min_ratio);
-  // Pass 1 (branch-free, vectorisable): photoreceptor output at this sample.
-  float max_change = 0;
+  // One pass: photoreceptor output at this sample, then the threshold test; most pixels take
+  // the fast path (D stays strictly within the thresholds at both ends of the linear segment).
   lp_next_.resize(n);
   float* next = lp_next_.data();
-  for (size_t i = 0; i < n; ++i) {
+  const auto leak_dt = static_cast<float>(dt);
+  float max_change = 0;
+  size_t i = 0;
+#if defined(EVRACE_SIM_SSE2)
+  if (config_.simd) {
+    // Four pixels at a time, the scalar loop's operations in the same order (bit-identical).
+    using namespace sse;
+    const float t_dn = static_cast<float>(config_.lin_log_dn);
+    const __m128 t = _mm_set1_ps(t_dn), ln_t = _mm_set1_ps(fast_ln(t_dn));
+    const __m128 amax = _mm_set1_ps(a_max), ib = _mm_set1_ps(inv_bright);
+    const __m128 lo = _mm_set1_ps(min_ratio), one = _mm_set1_ps(1.0f);
+    const __m128 ldt = _mm_set1_ps(leak_dt);
+    __m128 vmax = _mm_setzero_ps();
+    for (; i + 4 <= n; i += 4) {
+      const __m128 in = _mm_loadu_ps(intensity + i);
+      const __m128 lin = _mm_add_ps(ln_t, _mm_div_ps(_mm_sub_ps(in, t), t));
+      const __m128 target = select(_mm_cmpge_ps(in, t), sse::fast_ln(in), lin);
+      const __m128 lp0 = _mm_loadu_ps(lp_.data() + i);
+      __m128 lp1 = target;
+      if (filter) {
+        const __m128 a = _mm_mul_ps(amax, std_min(std_max(_mm_mul_ps(in, ib), lo), one));
+        lp1 = _mm_div_ps(_mm_add_ps(lp0, _mm_mul_ps(a, target)), _mm_add_ps(one, a));
+      }
+      _mm_storeu_ps(next + i, lp1);
+      vmax = _mm_max_ps(vmax, abs_ps(_mm_sub_ps(lp1, lp0)));
+      const __m128 ref = _mm_loadu_ps(ref_.data() + i);
+      const __m128 drift = _mm_mul_ps(_mm_loadu_ps(leak_.data() + i), ldt);
+      const __m128 d0 = _mm_sub_ps(lp0, ref);
+      const __m128 d1 = _mm_add_ps(_mm_sub_ps(lp1, ref), drift);
+      const __m128 con = _mm_loadu_ps(c_on_.data() + i);
+      // -C_off by the sign bit (exactly the scalar negation).
+      const __m128 coff = _mm_xor_ps(_mm_loadu_ps(c_off_.data() + i), _mm_set1_ps(-0.0f));
+      const __m128 quiet = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(d0, con), _mm_cmplt_ps(d1, con)),
+                                      _mm_and_ps(_mm_cmpgt_ps(d0, coff), _mm_cmpgt_ps(d1, coff)));
+      _mm_storeu_ps(ref_.data() + i, select(quiet, _mm_sub_ps(ref, drift), ref));
+      const int busy = ~_mm_movemask_ps(quiet) & 0xf;
+      if (busy == 0) continue;
+      float lp0s[4], lp1s[4];
+      _mm_storeu_ps(lp0s, lp0);
+      _mm_storeu_ps(lp1s, lp1);
+      for (int k = 0; k < 4; ++k) {
+        if (busy & (1 << k)) emit_pixel(i + k, dt, t0_ns, lp0s[k], lp1s[k], out);
+      }
+    }
+    float lanes[4];
+    _mm_storeu_ps(lanes, vmax);
+    max_change = std::max({lanes[0], lanes[1], lanes[2], lanes[3]});
+  }
+#endif
+  for (; i < n; ++i) {
     const float target = log_response(intensity[i]);
+    const float lp0 = lp_[i];
     float lp1 = target;
     if (filter) {
       const float a = a_max * std::clamp(intensity[i] * inv_bright, min_ratio, 1.0f);
-      lp1 = (lp_[i] + a * target) / (1.0f + a);
+      lp1 = (lp0 + a * target) / (1.0f + a);
     }
     next[i] = lp1;
-    max_change = std::max(max_change, std::fabs(lp1 - lp_[i]));
-  }
-  // Pass 2: threshold crossings; most pixels take the fast path.
-  const auto leak_dt = static_cast<float>(dt);
-  for (size_t i = 0; i < n; ++i) {
-    const float lp0 = lp_[i];
-    const float lp1 = next[i];
-    // Fast path: D stays strictly within the thresholds at both ends of the (linear) segment.
+    max_change = std::max(max_change, std::fabs(lp1 - lp0));
     const float d0 = lp0 - ref_[i];
     const float d1 = lp1 - ref_[i] + leak_[i] * leak_dt;
     if (d0 < c_on_[i] && d1 < c_on_[i] && d0 > -c_off_[i] && d1 > -c_off_[i]) {

@@ -54,6 +54,7 @@ struct EventModelConfig {
   double hot_pixel_rate_hz = 50.0;   // [Hz] per hot pixel, 0..1e5
   double max_event_rate_eps = 12e6;  // [events/s] sensor bus limit (DAVIS240: about 12 Mev/s); 0 = none
   double rate_bucket_s = 1e-3;       // [s] burst the bus absorbs at the limit rate
+  bool simd = true;  // SSE2 pixel loop (bit-identical to the scalar one; false = scalar, for tests)
 };
 
 // Throws std::invalid_argument naming the first parameter out of its range.

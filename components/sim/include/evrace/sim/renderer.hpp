@@ -21,6 +21,7 @@ namespace evrace::sim {
 struct RenderConfig {
   int aa_grid = 3;              // sub-samples per side at geometric edges, 1..8 (1 = off)
   double camera_uptilt_rad = 0;  // optical axis tilted up from body x [rad]
+  bool simd = true;  // SSE2 loops (bit-identical to the scalar ones; false = scalar, for tests)
 };
 
 struct Frame {
