@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include <unistd.h>  // getpid
 
 #include "evrace/events/boxes.hpp"
 #include "evrace/events/files.hpp"
@@ -27,7 +28,8 @@ DatasetOptions tiny(Preset preset, uint32_t n) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / name;
+  // Per process: ctest may run these tests in parallel processes.
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <fmt/core.h>
+#include <unistd.h>  // getpid
 
 #include "evrace/events/boxes.hpp"
 #include "evrace/events/files.hpp"
@@ -101,7 +102,10 @@ void write_synthetic_dataset(const fs::path& root, int n_train, int n_val, int n
 }
 
 fs::path fresh_temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("evrace_test_train_" + name);
+  // Per process: ctest runs the tests of one fixture in parallel processes, each building the
+  // fixture's folder in SetUpTestSuite.
+  const fs::path p = fs::temp_directory_path() /
+                     ("evrace_test_train_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
