@@ -186,8 +186,7 @@ PathResult run_sparse(nn::RecurrentDetector& model, const std::vector<events::Sp
   std::unique_ptr<nn::ThreadPool> pool = threads > 1 ? std::make_unique<nn::ThreadPool>(threads) : nullptr;
   nn::RunOptions run;
   run.pool = pool.get();
-  const nn::YoloGeometry geometry{model.config().rows, model.config().cols, model.config().grid_rows(),
-                                  model.config().grid_cols()};
+  const nn::YoloGeometry geometry = model.config().yolo_geometry();
   nn::RecurrentState state;
   for (int w = 0; w < warmup; ++w) model.forward(to_tensor(windows[static_cast<size_t>(w) % windows.size()]), state, run);
   state.reset();
@@ -218,8 +217,7 @@ PathResult run_dense(nn::RecurrentDetector& model, const std::vector<events::Spa
   std::unique_ptr<nn::ThreadPool> pool = threads > 1 ? std::make_unique<nn::ThreadPool>(threads) : nullptr;
   nn::RunOptions run;
   run.pool = pool.get();
-  const nn::YoloGeometry geometry{model.config().rows, model.config().cols, model.config().grid_rows(),
-                                  model.config().grid_cols()};
+  const nn::YoloGeometry geometry = model.config().yolo_geometry();
   nn::RecurrentState state;
   for (int w = 0; w < warmup; ++w) {
     nn::masked_dense_forward(model, to_tensor(windows[static_cast<size_t>(w) % windows.size()]), state, run);
@@ -263,8 +261,7 @@ TrainResult run_training(nn::RecurrentDetector& model, const std::vector<events:
   run.pool = pool.get();
   run.training = true;
   run.record = true;
-  const nn::YoloGeometry geometry{model.config().rows, model.config().cols, model.config().grid_rows(),
-                                  model.config().grid_cols()};
+  const nn::YoloGeometry geometry = model.config().yolo_geometry();
   std::vector<nn::Tensor> inputs;
   for (int t = 0; t < steps; ++t) {
     std::vector<nn::Site> sites;

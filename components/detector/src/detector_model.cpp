@@ -12,8 +12,9 @@ namespace {
 
 std::unique_ptr<nn::Model> build(const std::string& architecture, const nn::ModelConfig& config,
                                  const std::string& source) {
-  if (architecture == "recurrent_detector") return std::make_unique<nn::RecurrentDetector>(config);
-  if (architecture == "sparse_vgg") return std::make_unique<nn::SparseVgg>(config);
+  if (architecture == "recurrent_detector" || architecture == "sparse_vgg") {
+    return nn::make_model(architecture, config);
+  }
   throw std::invalid_argument(fmt::format(
       "{}: architecture '{}' cannot run in the detector (it runs recurrent_detector or sparse_vgg)",
       source, architecture));
@@ -57,13 +58,7 @@ std::vector<float> DetectorModel::forward(const nn::Tensor& input) {
 void DetectorModel::reset_state() { state_.reset(); }
 
 nn::YoloGeometry DetectorModel::geometry() const {
-  const nn::ModelConfig& c = model_->config();
-  nn::YoloGeometry g;
-  g.plane_rows = c.rows;
-  g.plane_cols = c.cols;
-  g.grid_rows = c.grid_rows();
-  g.grid_cols = c.grid_cols();
-  return g;
+  return model_->config().yolo_geometry();
 }
 
 std::unique_ptr<DetectorModel> load_detector_model(const std::filesystem::path& path, int threads) {

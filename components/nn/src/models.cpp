@@ -5,6 +5,7 @@
 
 #include <map>
 #include <stdexcept>
+#include <string>
 
 #include "evrace/nn/batch_norm_relu.hpp"
 #include "evrace/nn/dense_batch_norm_relu.hpp"
@@ -345,6 +346,14 @@ void carry_over_weights(SparseVgg& from, RecurrentDetector& to) {
   };
   for (Parameter& p : from.parameters()) copy(p.name, *p.value);
   for (Buffer& b : from.buffers()) copy(b.name, *b.value);
+}
+
+std::unique_ptr<Model> make_model(const std::string& architecture, const ModelConfig& config) {
+  if (architecture == "recurrent_detector") return std::make_unique<RecurrentDetector>(config);
+  if (architecture == "sparse_vgg") return std::make_unique<SparseVgg>(config);
+  if (architecture == "dense_vgg") return std::make_unique<DenseVgg>(config);
+  throw std::invalid_argument("unknown architecture '" + architecture +
+                              "' (recurrent_detector, sparse_vgg, dense_vgg)");
 }
 
 }  // namespace evrace::nn

@@ -21,18 +21,13 @@ nn::ModelConfig model_preset(const std::string& name) {
 }
 
 DetectorModel::DetectorModel(const std::string& architecture, const nn::ModelConfig& config) {
-  if (architecture == "sparse_vgg") {
-    auto m = std::make_unique<nn::SparseVgg>(config);
-    vgg_ = m.get();
-    model_ = std::move(m);
-  } else if (architecture == "recurrent_detector") {
-    auto m = std::make_unique<nn::RecurrentDetector>(config);
-    rnn_ = m.get();
-    model_ = std::move(m);
-  } else {
+  if (architecture != "sparse_vgg" && architecture != "recurrent_detector") {
     throw std::invalid_argument(
         fmt::format("architecture '{}' cannot be trained or evaluated here (sparse_vgg, recurrent_detector)", architecture));
   }
+  model_ = nn::make_model(architecture, config);
+  vgg_ = dynamic_cast<nn::SparseVgg*>(model_.get());
+  rnn_ = dynamic_cast<nn::RecurrentDetector*>(model_.get());
 }
 
 DetectorModel DetectorModel::load(const std::filesystem::path& path) {
@@ -47,8 +42,7 @@ DetectorModel DetectorModel::load(const std::filesystem::path& path) {
 }
 
 nn::YoloGeometry DetectorModel::geometry() const {
-  const nn::ModelConfig& c = config();
-  return {c.rows, c.cols, c.grid_rows(), c.grid_cols()};
+  return config().yolo_geometry();
 }
 
 nn::Tensor DetectorModel::forward(const nn::Tensor& input, const std::vector<bool>& starts, const nn::RunOptions& run) {

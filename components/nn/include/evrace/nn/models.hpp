@@ -21,6 +21,7 @@
 
 #include "evrace/nn/conv_gru.hpp"
 #include "evrace/nn/layer.hpp"
+#include "evrace/nn/yolo.hpp"
 
 namespace evrace::nn {
 
@@ -40,6 +41,8 @@ struct ModelConfig {
   int32_t grid_rows() const;
   int32_t grid_cols() const;
   int32_t outputs() const { return grid_rows() * grid_cols() * cell_channels(); }  // 385
+  // The YOLO decoding geometry of this plane and grid.
+  YoloGeometry yolo_geometry() const { return {rows, cols, grid_rows(), grid_cols()}; }
 
   static ModelConfig paper() { return {}; }
   static ModelConfig dense_paper() {
@@ -189,5 +192,9 @@ class DenseVgg : public Model {
 // a trained SparseVgg into a RecurrentDetector (the GRU keeps its own initialisation). Throws
 // std::invalid_argument naming the tensor if the configurations differ in a shape.
 void carry_over_weights(SparseVgg& from, RecurrentDetector& to);
+
+// The model an architecture name denotes ("recurrent_detector", "sparse_vgg", "dense_vgg"), built
+// with `config` (uninitialised). Throws std::invalid_argument listing the names otherwise.
+std::unique_ptr<Model> make_model(const std::string& architecture, const ModelConfig& config);
 
 }  // namespace evrace::nn
