@@ -58,6 +58,29 @@ struct TrainerFixture : ::testing::Test {
 };
 fs::path* TrainerFixture::data = nullptr;
 
+TEST(LearningRate, GivenWarmupAndSteps_WhenAsked_ThenRampsLinearlyThenStepsDown) {
+  TrainOptions o;
+  o.learning_rate = 1e-3;
+  o.warmup_updates = 4;
+  o.lr_step_updates = 10;
+  o.lr_gamma = 0.5;
+  EXPECT_DOUBLE_EQ(learning_rate_at(o, 0), 0.25e-3);
+  EXPECT_DOUBLE_EQ(learning_rate_at(o, 1), 0.5e-3);
+  EXPECT_DOUBLE_EQ(learning_rate_at(o, 3), 1e-3);
+  EXPECT_DOUBLE_EQ(learning_rate_at(o, 9), 1e-3);
+  EXPECT_DOUBLE_EQ(learning_rate_at(o, 10), 0.5e-3);
+  EXPECT_DOUBLE_EQ(learning_rate_at(o, 25), 0.25e-3);
+  o.warmup_updates = 0;
+  EXPECT_DOUBLE_EQ(learning_rate_at(o, 0), 1e-3);
+}
+
+TEST_F(TrainerFixture, GivenANegativeWarmup_WhenTrained_ThenTheErrorNamesIt) {
+  TrainOptions o = tiny(Stage::kSimVgg, "warmup_run");
+  o.warmup_updates = -1;
+  const std::string e = error_of([&] { run_training(o); });
+  EXPECT_NE(e.find("--warmup"), std::string::npos) << e;
+}
+
 TEST_F(TrainerFixture, GivenTheSameSeed_WhenTrainedTwice_ThenLossCsvAndModelAreIdentical) {
   const TrainOptions a = tiny(Stage::kRealOnlyRnn, "det_a");
   TrainOptions b = tiny(Stage::kRealOnlyRnn, "det_b");

@@ -24,6 +24,7 @@ void check_options(const TrainOptions& o) {
   if (!(o.learning_rate > 0.0)) bad(fmt::format("--lr {} must be positive", o.learning_rate));
   if (!(o.lr_gamma > 0.0)) bad(fmt::format("--lr-gamma {} must be positive", o.lr_gamma));
   if (o.lr_step_updates < 0) bad(fmt::format("--lr-step {} must not be negative", o.lr_step_updates));
+  if (o.warmup_updates < 0) bad(fmt::format("--warmup {} must not be negative", o.warmup_updates));
   if (o.windows < 0) bad(fmt::format("--windows {} must not be negative", o.windows));
   if (o.windows == 0 && !(o.epochs > 0.0)) bad(fmt::format("--epochs {} must be positive", o.epochs));
   if (o.out.empty()) bad("--out RUN_DIR is required");
@@ -106,6 +107,13 @@ void write_loss_png(const fs::path& path, const std::vector<LossRecord>& losses)
     o.x_max = losses.empty() ? 1.0 : static_cast<double>(losses.back().update) + 1.0;
   }
   viz::write_line_plot(path, s, o);
+}
+
+double learning_rate_at(const TrainOptions& o, int64_t update) {
+  double lr = o.learning_rate;
+  if (o.lr_step_updates > 0) lr *= std::pow(o.lr_gamma, static_cast<double>(update / o.lr_step_updates));
+  if (update < o.warmup_updates) lr *= static_cast<double>(update + 1) / static_cast<double>(o.warmup_updates);
+  return lr;
 }
 
 TrainResult run_training(const TrainOptions& o, const std::function<void(const TrainProgress&)>& progress) {
@@ -243,9 +251,7 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
       ++meta.step;
     }
     if (model.recurrent()) model.backward(grads, run);
-    const double lr = o.lr_step_updates > 0
-                          ? o.learning_rate * std::pow(o.lr_gamma, static_cast<double>(meta.update / o.lr_step_updates))
-                          : o.learning_rate;
+    const double lr = learning_rate_at(o, meta.update);
     adam.set_learning_rate(lr);
     adam.step();
     ++meta.update;

@@ -34,6 +34,10 @@ struct TrainOptions {
   double learning_rate = 1e-4;
   int64_t lr_step_updates = 0;  // multiply the rate by lr_gamma every this many updates (0: constant)
   double lr_gamma = 0.1;
+  // Linear warm-up: the rate ramps from learning_rate/warmup to learning_rate over the first
+  // warmup updates (0: none). Adam's first steps move every weight by about the full rate; on the
+  // 8960-wide head layer that overshoots and kills ReLU units before the gradients settle.
+  int64_t warmup_updates = 0;
   uint64_t seed = 1;
   int32_t threads = 2;
   nn::ModelConfig config = nn::ModelConfig::paper();  // ignored when --init fixes it
@@ -47,6 +51,9 @@ struct TrainOptions {
   bool resume = false;           // continue from out/checkpoint
   int64_t stop_after_updates = 0;  // stop early (as if interrupted) after this many updates in total
 };
+
+// The learning rate of update `update` (0-based): the warm-up ramp, then the step schedule.
+double learning_rate_at(const TrainOptions& o, int64_t update);
 
 struct TrainProgress {
   int64_t update = 0;
