@@ -9,6 +9,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "evrace/core/shutdown.hpp"
 #include "evrace/nn/allocator_tuning.hpp"
 #include "evrace/train/trainer.hpp"
 #include "progress.hpp"
@@ -109,6 +110,10 @@ void run(const TrainCli& c) {
   o.val_max_windows = c.val_windows;
   o.resume = c.resume;
   o.stop_after_updates = c.stop_after;
+  // Ctrl-C (or SIGTERM) ends the current update, writes the checkpoint and stops; a second
+  // signal exits at once (ShutdownSignal), losing only the updates since the last checkpoint.
+  core::ShutdownSignal shutdown;
+  o.interrupted = [&shutdown] { return shutdown.stop_requested(); };
   nn::tune_allocator_for_inference();
 
   TrainBar bar(c.stage, progress_mode(c.progress, c.no_progress));
@@ -127,6 +132,10 @@ void run(const TrainCli& c) {
                v.true_positives, v.false_positives, v.epoch);
   }
   fmt::print("wrote {}/{{checkpoint/, loss.csv, loss.png{}}}\n", c.out, r.finished ? ", model.evnn" : "");
+  if (!r.finished && shutdown.stop_requested()) {
+    fmt::print("interrupted at update {} of {}: continue with the same command and --resume\n", r.updates,
+               r.updates_total);
+  }
 }
 
 }  // namespace

@@ -112,6 +112,23 @@ TEST_F(TrainerFixture, GivenAStoppedRun_WhenResumed_ThenItEqualsTheUninterrupted
   EXPECT_EQ(slurp(full.out / "model.evnn"), slurp(part.out / "model.evnn"));
 }
 
+TEST_F(TrainerFixture, GivenAnInterrupt_WhenTraining_ThenItStopsWithACheckpointAndResumesExactly) {
+  const TrainOptions full = tiny(Stage::kSimVgg, "interrupt_full");
+  run_training(full);
+  TrainOptions part = tiny(Stage::kSimVgg, "interrupt_part");
+  int asked = 0;
+  part.interrupted = [&asked] { return ++asked > 2; };  // Ctrl-C during the third update
+  const TrainResult stopped = run_training(part);
+  EXPECT_FALSE(stopped.finished);
+  EXPECT_EQ(stopped.updates, 2);
+  EXPECT_TRUE(fs::exists(part.out / "checkpoint"));
+  EXPECT_FALSE(fs::exists(part.out / "model.evnn"));
+  part.interrupted = nullptr;
+  part.resume = true;
+  EXPECT_TRUE(run_training(part).finished);
+  EXPECT_EQ(slurp(full.out / "model.evnn"), slurp(part.out / "model.evnn"));
+}
+
 TEST_F(TrainerFixture, GivenACheckpointOfAnotherSeed_WhenResumed_ThenTheErrorNamesTheKey) {
   TrainOptions o = tiny(Stage::kSimVgg, "resume_mismatch");
   o.windows = 6;

@@ -217,7 +217,7 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   bool stopped = false;
   const int64_t windows_at_start = meta.step * o.lanes;
   while (meta.update < updates_total) {
-    if (o.stop_after_updates > 0 && meta.update >= o.stop_after_updates) {
+    if ((o.stop_after_updates > 0 && meta.update >= o.stop_after_updates) || (o.interrupted && o.interrupted())) {
       stopped = true;
       break;
     }

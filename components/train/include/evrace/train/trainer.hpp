@@ -50,6 +50,9 @@ struct TrainOptions {
   uint64_t val_max_windows = 0;  // per recording; 0: all
   bool resume = false;           // continue from out/checkpoint
   int64_t stop_after_updates = 0;  // stop early (as if interrupted) after this many updates in total
+  // Checked before every update: when it returns true the run stops with a checkpoint, as with
+  // stop_after_updates (Ctrl-C in `evrace train`; --resume continues exactly).
+  std::function<bool()> interrupted;
 };
 
 // The learning rate of update `update` (0-based): the warm-up ramp, then the step schedule.
