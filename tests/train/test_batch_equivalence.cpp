@@ -62,5 +62,64 @@ TEST(BatchEquivalence, GivenThreeDifferentLanes_WhenRecurrentDetectorRunsThemBat
   expect_rows_equal_single("recurrent_detector");
 }
 
+// Backward in eval mode is linear in the upstream gradient and lanes do not interact, so the
+// parameter gradients of a batch must equal the sum of each lane's own.
+void expect_batch_gradient_is_sum_of_lanes(const std::string& architecture, const std::string& preset = "tiny") {
+  const events::PlaneMapping mapping({240, 180});
+  std::vector<std::vector<events::Event>> windows;
+  for (uint32_t s = 0; s < 3; ++s) windows.push_back(random_window(s + 11, 800));
+  nn::RunOptions run;
+  run.record = true;
+  const auto grads_of = [&](const std::vector<size_t>& lanes, Eigen::MatrixXf* upstream) {
+    DetectorModel m(architecture, model_preset(preset));
+    m.model().initialize(3);
+    m.model().zero_grad();
+    std::vector<const std::vector<events::Event>*> ptrs;
+    std::vector<const events::PlaneMapping*> maps;
+    for (size_t l : lanes) {
+      ptrs.push_back(&windows[l]);
+      maps.push_back(&mapping);
+    }
+    nn::Tensor y = m.forward(make_batch_input(ptrs, maps), std::vector<bool>(lanes.size(), true), run);
+    for (size_t k = 0; k < lanes.size(); ++k) {
+      y.values.row(static_cast<Eigen::Index>(k)) = upstream->row(static_cast<Eigen::Index>(lanes[k]));
+    }
+    m.backward({y}, run);
+    std::vector<Eigen::MatrixXf> out;
+    for (const nn::Parameter& p : m.model().parameters()) out.push_back(*p.grad);
+    return out;
+  };
+  std::mt19937 rng(7);
+  std::normal_distribution<float> normal(0.0F, 1.0F);
+  Eigen::MatrixXf upstream(3, model_preset(preset).outputs());
+  for (Eigen::Index r = 0; r < upstream.rows(); ++r)
+    for (Eigen::Index c = 0; c < upstream.cols(); ++c) upstream(r, c) = normal(rng);
+  const auto batch = grads_of({0, 1, 2}, &upstream);
+  auto sum = grads_of({0}, &upstream);
+  for (size_t l = 1; l < 3; ++l) {
+    const auto one = grads_of({l}, &upstream);
+    for (size_t p = 0; p < sum.size(); ++p) sum[p] += one[p];
+  }
+  DetectorModel names(architecture, model_preset(preset));
+  const auto params = names.model().parameters();
+  for (size_t p = 0; p < sum.size(); ++p) {
+    const float scale = std::max(1.0F, sum[p].cwiseAbs().maxCoeff());
+    EXPECT_LT((batch[p] - sum[p]).cwiseAbs().maxCoeff(), 1e-3F * scale) << architecture << " " << params[p].name;
+  }
+}
+
+TEST(BatchEquivalence, GivenThreeDifferentLanes_WhenSparseVggBackpropagatesThemBatched_ThenGradientsAreTheSumOfEachLane) {
+  expect_batch_gradient_is_sum_of_lanes("sparse_vgg");
+}
+
+TEST(BatchEquivalence, GivenThreeDifferentLanes_WhenRecurrentDetectorBackpropagatesThemBatched_ThenGradientsAreTheSumOfEachLane) {
+  expect_batch_gradient_is_sum_of_lanes("recurrent_detector");
+}
+
+// The paper's channel counts take the vector kernels' full-width paths.
+TEST(BatchEquivalence, GivenThePaperNetwork_WhenBackpropagatedBatched_ThenGradientsAreTheSumOfEachLane) {
+  expect_batch_gradient_is_sum_of_lanes("sparse_vgg", "paper");
+}
+
 }  // namespace
 }  // namespace evrace::train
