@@ -3,9 +3,18 @@
 # Hosts: "drone" is the onboard computer with the camera, "ground" the station on the same LAN
 # (same ROS_DOMAIN_ID; same-host peers use shared memory, other hosts UDP, see params/qos/README.md).
 launch:
-  - name: demo                      # driver + subscriber in one process, the README's main job
+  - name: demo                      # the README's main job: driver (simulator) + detector + viewer
+    host: any                       # in one process, three participants over shared memory
+    command: evrace demo --duration-s 10   # the shipped model, models/gate_detector.evnn
+    params: params/detector.yaml    # the detector's; the simulator: real-like preset, recording 0
+    qos: params/qos/evrace_qos.xml
+    publishes: [/event_camera/events (event_camera_msgs/msg/EventPacket),
+                /detector/detections (vision_msgs/msg/Detection2DArray), /diagnostics]
+    writes: [evrace_demo/detections.png, evrace_demo/detections.avi]
+
+  - name: demo-events-only          # the transport demo: synthetic stream, driver -> echo
     host: any
-    command: evrace demo --duration-s 10
+    command: evrace demo --events-only --duration-s 10
     params: params/driver.yaml      # (built-in defaults; the synthetic source)
     publishes: [/event_camera/events, /diagnostics]
 
@@ -23,7 +32,7 @@ launch:
 
   - name: detector                  # gate detector: EventPacket in, boxes in sensor pixels out
     host: drone                     # or ground (the paper ran it offboard on a laptop GPU)
-    command: evrace detect --params params/detector.yaml   # add --model F until issue 6 ships one
+    command: evrace detect --params params/detector.yaml   # model: models/gate_detector.evnn (docs/MODEL.md)
     params: params/detector.yaml
     qos: params/qos/evrace_qos.xml  # detections: evrace_default_writer (reliable, keep last 10)
     subscribes: [/event_camera/events (event_camera_msgs/msg/EventPacket)]

@@ -5,7 +5,7 @@ detector:
   ros__parameters:
     model: models/gate_detector.evnn  # model file (.evnn: recurrent_detector or sparse_vgg); a
                                # relative path is tried under the working directory, then the
-                               # source tree. The trained model ships with issue 6 (not yet).
+                               # source tree (the shipped model, docs/MODEL.md).
     window_events: 10000       # [events] per window, windows do not overlap, 1..1000000
     plane_mode: pad            # sensor -> network plane: pad (centred, no resampling) | resize
                                # (the reference's nearest-neighbour stretch); boxes map back either way

@@ -5,6 +5,12 @@ add_executable(evrace
   cmd_drive.cpp
   cmd_echo.cpp
   cmd_demo.cpp
+  demo_events_only.cpp
+  demo_detector.cpp
+  demo_viewer.cpp
+  demo_truth.cpp
+  demo_tally.cpp
+  demo_pictures.cpp
   cmd_bench.cpp
   cmd_bench_detector.cpp
   cmd_record.cpp

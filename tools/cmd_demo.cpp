@@ -1,164 +1,79 @@
-// evrace demo: the README's main job until the detector exists. In one process, the driver
-// publishes the embedded synthetic gate recording over Fast DDS and a second participant
-// subscribes, decodes and reports rate, loss and latency once per second, then a summary.
-#include <chrono>
-#include <cstdio>
-#include <string>
-#include <thread>
-#include <vector>
-
-#include <fmt/core.h>
+// evrace demo: the README's main job. By default the gate detector over a simulated recording
+// through the DDS stack (demo_detector.cpp); --events-only keeps the earlier transport demo, the
+// embedded synthetic stream from the driver to an echo subscriber (demo_events_only.cpp).
+#include <memory>
 
 #include "commands.hpp"
-#include "event_camera_msgs/msg/EventPacketPubSubTypes.h"
-#include "evrace/core/clock.hpp"
-#include "evrace/core/participant.hpp"
-#include "evrace/core/shutdown.hpp"
-#include "evrace/core/subscriber.hpp"
-#include "evrace/driver/driver_node.hpp"
-#include "evrace/driver/driver_params.hpp"
-#include "evrace/driver/packet_monitor.hpp"
+#include "demo_detector.hpp"
+#include "demo_events_only.hpp"
 
 namespace evrace::tools {
 
 namespace {
 
 struct DemoOptions {
-  double duration_s = 10.0;
-  double rate_eps = 0;  // 0: the params default
-  std::string encoding;
-  bool reliable = false;
-  bool picture = true;
-  std::string qos_file;
+  bool events_only = false;
+  DetectorDemoOptions detector;
+  TransportDemoOptions transport;
 };
-
-std::string profile_text(const std::string& profile, const std::string& topic) {
-  return profile == topic ? fmt::format("'{}' (the XML profile named after the topic)", profile)
-                          : fmt::format("'{}'", profile);
-}
-
-void run_demo(const DemoOptions& o) {
-  std::vector<std::string> overrides = {"source:=synthetic", "mode:=real_time"};
-  if (o.rate_eps > 0) overrides.push_back(fmt::format("synthetic.rate_eps:={}", o.rate_eps));
-  if (!o.encoding.empty()) overrides.push_back("encoding:=" + o.encoding);
-  const driver::DriverParams params = driver::load_driver_params("", overrides);
-
-  core::ShutdownSignal shutdown;
-  // Two participants in one process would hand samples over directly; switched off so that the
-  // demo measures what separate processes see (the shared-memory transport).
-  core::set_intraprocess_delivery(false);
-  driver::DriverNodeOptions node_options;
-  node_options.participant.profiles_file = o.qos_file;
-  if (o.reliable) {
-    node_options.fallback_profile = core::profiles::reliable_writer;
-    node_options.lookup = core::QosLookup::fallback_only;
-  }
-  driver::DriverNode node(params, nullptr, node_options);
-
-  core::ParticipantOptions sub_options;
-  sub_options.node_name = "demo_echo";
-  sub_options.profiles_file = o.qos_file;
-  core::Participant sub_participant(sub_options);
-  driver::PacketMonitor monitor;
-  monitor.keep_recent(4000);
-  core::Subscriber<event_camera_msgs::msg::EventPacketPubSubType> subscriber(
-      sub_participant, params.topic,
-      [&monitor](const event_camera_msgs::msg::EventPacket& msg, const core::SampleMeta& meta) {
-        monitor.on_packet(msg, core::now_ns(), meta);
-      },
-      o.reliable ? core::profiles::reliable_reader : core::profiles::sensor_reader,
-      o.reliable ? core::QosLookup::fallback_only : core::QosLookup::topic_then_fallback);
-
-  fmt::print("evrace demo: an event camera stream over Fast DDS, published and received in this process\n");
-  fmt::print("  source      {}\n", node.source().name());
-  fmt::print("  publisher   participant 'driver': {} (DDS topic rt{}), event_camera_msgs/msg/EventPacket\n",
-             node.topic(), node.topic());
-  fmt::print("              encoding {}, one packet per {} us of sensor time, paced in real time\n",
-             params.encoding, params.period_us);
-  fmt::print("              QoS profile {}\n", profile_text(node.profile(), node.topic()));
-  fmt::print("  subscriber  participant 'demo_echo': decodes every packet, QoS profile {}\n",
-             profile_text(subscriber.profile(), subscriber.topic()));
-  fmt::print("              (intra-process delivery off: samples cross the shared-memory transport)\n");
-  fmt::print("  latency     receive time - header.stamp (host time of a packet's first event), so it\n");
-  fmt::print("              includes the {} us a packet takes to fill; transport = DDS reception -\n",
-             params.period_us);
-  fmt::print("              source timestamp, the middleware's share alone\n");
-  fmt::print("  also try    'evrace echo' in another terminal while this runs; Ctrl-C stops\n\n");
-  std::fflush(stdout);
-
-  // Both sides must have matched, or the first packets go to a reader that does not know the
-  // writer yet and are lost.
-  if (!node.wait_for_matched(1, std::chrono::seconds(5)) ||
-      !subscriber.wait_for_matched(1, std::chrono::seconds(5))) {
-    fmt::print("  (no match after 5 s: check that shared memory and UDP on localhost are usable)\n");
-  }
-  node.start();
-  const int64_t start = core::monotonic_ns();
-  monitor.take_window(start);
-  monitor.take_transport_window(start);
-  driver::MonitorTotals last{};
-  while (shutdown.wait_for(std::chrono::seconds(1))) {
-    const int64_t now = core::monotonic_ns();
-    const core::StatsSnapshot w = monitor.take_window(now);
-    const core::StatsSnapshot transport = monitor.take_transport_window(now);
-    const driver::MonitorTotals t = monitor.totals();
-    fmt::print("[demo {:4.0f} s] {}\n", static_cast<double>(now - start) * 1e-9,
-               driver::format_status(w, transport, t.seq_gaps - last.seq_gaps,
-                                     t.decode_drops - last.decode_drops));
-    std::fflush(stdout);
-    last = t;
-    if (static_cast<double>(now - start) * 1e-9 >= o.duration_s - 1e-3 || node.finished()) break;
-  }
-  node.stop();
-  const double elapsed = static_cast<double>(core::monotonic_ns() - start) * 1e-9;
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the last packets in flight
-  if (node.error()) std::rethrow_exception(node.error());
-
-  const auto& c = node.counters();
-  const driver::MonitorTotals t = monitor.totals();
-  const int64_t end = core::monotonic_ns();
-  const core::StatsSnapshot whole = monitor.take_whole(end);
-  const core::StatsSnapshot transport = monitor.take_transport_whole(end);
-  const uint64_t sent = c.packets.load();
-  if (o.picture) {
-    const std::vector<events::Event> recent = monitor.recent_events();
-    fmt::print("\nThe last {} events the subscriber decoded ({}x{} sensor; the gate's checkered frame):\n",
-               recent.size(), t.resolution.width, t.resolution.height);
-    fmt::print("{}", driver::render_ascii(recent, t.resolution, 60, 22));
-  }
-  fmt::print("\nSummary over {:.1f} s\n", elapsed);
-  fmt::print("  published  {} packets, {} events ({:.2f} Mev/s), {:.1f} MB\n", sent, c.events.load(),
-             static_cast<double>(c.events.load()) / elapsed / 1e6, static_cast<double>(c.bytes.load()) / 1e6);
-  fmt::print("  received   {} packets, {} events; lost {} packets ({:.3f} %), decode drops {}\n",
-             t.packets, t.events, sent > t.packets ? sent - t.packets : 0,
-             sent > 0 ? 100.0 * static_cast<double>(sent - std::min(sent, t.packets)) / static_cast<double>(sent) : 0.0,
-             t.decode_drops);
-  fmt::print("  latency    p50 {:.2f} ms, p90 {:.2f} ms, p99 {:.2f} ms, max {:.2f} ms\n",
-             whole.latency_p50_ms, whole.latency_p90_ms, whole.latency_p99_ms, whole.latency_max_ms);
-  fmt::print("  transport  p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms\n", transport.latency_p50_ms,
-             transport.latency_p99_ms, transport.latency_max_ms);
-  fmt::print("  driver     late packets (> 1 ms behind schedule) {}, dropped events {}\n",
-             c.late_packets.load(), c.dropped_events.load());
-  std::fflush(stdout);
-}
 
 }  // namespace
 
 void register_demo(CLI::App& app) {
   auto options = std::make_shared<DemoOptions>();
+  DetectorDemoOptions& d = options->detector;
+  TransportDemoOptions& t = options->transport;
   CLI::App* cmd = app.add_subcommand(
-      "demo", "Stream the embedded synthetic gate recording over Fast DDS and report rate and latency");
-  cmd->add_option("--duration-s", options->duration_s, "How long to stream [s]")
-      ->check(CLI::Range(1.0, 86400.0))
+      "demo",
+      "Run the gate detector over a simulated event camera through Fast DDS and show the detections "
+      "(--events-only: the transport demo, driver -> echo)");
+  cmd->add_option("--duration-s", d.duration_s, "How long to stream [s]")
+      ->check(CLI::Range(1.0, 3600.0))
       ->capture_default_str();
-  cmd->add_option("--rate-eps", options->rate_eps, "Synthetic event rate [events/s] (default 1.5e6)")
-      ->check(CLI::Range(1e3, 1e8));
-  cmd->add_option("--encoding", options->encoding, "Payload encoding (default evt3)")
-      ->check(CLI::IsMember({"evt3", "mono"}));
-  cmd->add_flag("--reliable", options->reliable, "Use the reliable profiles instead of the sensor ones");
-  cmd->add_flag("!--no-picture", options->picture, "Do not draw the events at the end");
-  cmd->add_option("--qos-file", options->qos_file, "Fast DDS XML profiles (default params/qos/evrace_qos.xml)");
-  cmd->callback([options] { run_demo(*options); });
+  cmd->add_option("--seed", d.seed, "Seed of the simulated real-like data set (recording 0 is streamed)")
+      ->capture_default_str();
+  cmd->add_option("--model", d.model,
+                  "Model file (.evnn; default models/gate_detector.evnn via the detector's path rules)");
+  cmd->add_option("--random-init", d.random_init,
+                  "Use the paper network with random weights from this seed instead of a model file "
+                  "(meaningless detections)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", d.threads, "Detector inference threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--threshold", d.threshold,
+                  "Detector confidence threshold (default: the params file's offline_confidence_threshold, 0.3, the one evrace eval scores at; the live detector uses 0.6)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--params", d.params_file,
+                  "Detector parameter file (node 'detector'); default params/detector.yaml if present");
+  cmd->add_option("-p,--param", d.overrides, "Override a detector parameter: key:=value (repeatable)");
+  cmd->add_option("--out-dir", d.out_dir, "Where detections.png and detections.avi go (created)")
+      ->capture_default_str();
+  cmd->add_flag("!--no-picture", d.picture,
+                "Write no PNG/AVI and draw no terminal picture (--events-only: no terminal picture)");
+  cmd->add_option("--qos-file", d.qos_file, "Fast DDS XML profiles (default params/qos/evrace_qos.xml)");
+  CLI::Option* events_only = cmd->add_flag("--events-only", options->events_only,
+                "The transport demo: the embedded synthetic stream, driver -> echo subscriber: rate, "
+                "loss and latency (no detector)");
+  cmd->add_option("--rate-eps", t.rate_eps, "--events-only: synthetic event rate [events/s] (default 1.5e6)")
+      ->check(CLI::Range(1e3, 1e8))
+      ->needs(events_only);
+  cmd->add_option("--encoding", t.encoding, "--events-only: payload encoding (default evt3)")
+      ->check(CLI::IsMember({"evt3", "mono"}))
+      ->needs(events_only);
+  cmd->add_flag("--reliable", t.reliable, "--events-only: the reliable profiles instead of the sensor ones")
+      ->needs(events_only);
+  cmd->callback([options] {
+    if (options->events_only) {
+      TransportDemoOptions transport = options->transport;
+      transport.duration_s = options->detector.duration_s;
+      transport.picture = options->detector.picture;
+      transport.qos_file = options->detector.qos_file;
+      run_transport_demo(transport);
+    } else {
+      run_detector_demo(options->detector);
+    }
+  });
 }
 
 }  // namespace evrace::tools

@@ -198,7 +198,7 @@ void register_detect(CLI::App& app) {
                   "Parameter file (ROS 2 layout, node 'detector'); default params/detector.yaml if present");
   cmd->add_option("-p,--param", options->overrides, "Override a parameter: key:=value (repeatable)");
   cmd->add_option("--model", options->model,
-                  "Model file (.evnn; default models/gate_detector.evnn, not shipped yet)");
+                  "Model file (.evnn; default models/gate_detector.evnn, the shipped model)");
   cmd->add_option("--random-init", options->random_init,
                   "Use the paper network with random weights from this seed instead of a model "
                   "file (meaningless detections: development only)")

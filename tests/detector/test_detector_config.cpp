@@ -1,9 +1,10 @@
 // Parameters: defaults, the shipped params/detector.yaml, bad values and unknown keys named,
-// the model path resolution and its message while the trained model is not shipped.
+// the model path resolution, the shipped model and the message when it is missing.
 #include <gtest/gtest.h>
 
 #include "evrace/core/params.hpp"
 #include "evrace/detector/detector_config.hpp"
+#include "evrace/detector/detector_model.hpp"
 
 namespace evrace::detector {
 namespace {
@@ -66,18 +67,26 @@ TEST(DetectorConfig, GivenThresholdAboveOne_WhenLoaded_ThenError) {
   EXPECT_NE(error_of({"confidence_threshold:=1.5"}).find("confidence_threshold"), std::string::npos);
 }
 
-TEST(ResolveModelPath, GivenDefaultModelMissing_WhenResolved_ThenMessageSaysNotShippedAndHowToPassOne) {
-  if (std::filesystem::exists(EVRACE_SOURCE_DIR "/models/gate_detector.evnn")) {
-    GTEST_SKIP() << "the trained model is shipped now: this message no longer applies";
-  }
+TEST(ResolveModelPath, GivenDefaultModelMissingFromTheTree_WhenResolved_ThenMessageSaysWhereItShipsAndHowToPassOne) {
+  const auto empty_tree = std::filesystem::temp_directory_path() / "evrace_no_source_tree";
   try {
-    resolve_model_path(DetectorConfig{}.model);
+    resolve_model_path(DetectorConfig{}.model, empty_tree);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("not shipped"), std::string::npos) << m;
+    EXPECT_NE(m.find("models/gate_detector.evnn"), std::string::npos) << m;
+    EXPECT_NE(m.find("ships in the source tree"), std::string::npos) << m;
     EXPECT_NE(m.find("--model"), std::string::npos) << m;
   }
+}
+
+TEST(ResolveModelPath, GivenTheDefault_WhenResolved_ThenTheShippedRecurrentPaperModelUnder32MiB) {
+  const auto p = resolve_model_path(DetectorConfig{}.model);
+  EXPECT_LT(std::filesystem::file_size(p), 32u << 20) << p;
+  const auto model = load_detector_model(p, 1);
+  EXPECT_EQ(model->architecture(), "recurrent_detector");
+  EXPECT_TRUE(model->recurrent());
+  EXPECT_EQ(model->model().parameter_count(), 14'880'353);
 }
 
 TEST(ResolveModelPath, GivenRelativePathInSourceTree_WhenResolved_ThenFoundThere) {

@@ -163,16 +163,15 @@ TEST(EvraceDetect, GivenCorruptModelFile_WhenRun_ThenNonZeroExitNamingTheFile) {
   EXPECT_FALSE(std::filesystem::exists(dir / "det_bbox.npy"));
 }
 
-TEST(EvraceDetect, GivenDefaultModelNotShipped_WhenRun_ThenMessageSaysHowToPassOne) {
-  if (std::filesystem::exists(EVRACE_SOURCE_DIR "/models/gate_detector.evnn")) {
-    GTEST_SKIP() << "the trained model is shipped now";
-  }
+TEST(EvraceDetect, GivenNoModelOption_WhenRun_ThenTheShippedModelIsUsed) {
   const auto dir = temp_dir("cli_default");
-  const auto rec = write_dat(dir, 1000);
+  const auto rec = write_dat(dir, 25'000);
   const auto r = run_evrace({"detect", rec.string(), "-o", (dir / "det").string()});
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_TRUE(contains(r.err, "not shipped")) << r.err;
-  EXPECT_TRUE(contains(r.err, "--model")) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream json(dir / "det.json");
+  const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(contains(text, "gate_detector.evnn")) << text;
+  EXPECT_TRUE(contains(text, "recurrent_detector")) << text;
 }
 
 TEST(EvraceDetect, GivenBadParam_WhenRun_ThenNonZeroExitNamingTheKey) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <span>
 #include <vector>
 
 #include "evrace/core/params.hpp"
@@ -48,6 +49,30 @@ TEST(SimSource, GivenRewindWhenStreamedAgainThenTheSamePass) {
   ASSERT_FALSE(first.empty());
   EXPECT_TRUE(first == second);
   EXPECT_NE(source.name().find("seed 7"), std::string::npos) << source.name();
+}
+
+TEST(SimSource, GivenChunkObserverWhenStreamedThenItSeesTheSimulatorsEventsAndBoxes) {
+  SimSource source(spin(), 0.1);
+  std::vector<events::Event> observed_events;
+  std::vector<events::Box> observed_boxes;
+  std::vector<int64_t> ends;
+  source.set_chunk_observer([&](std::span<const events::Event> e, std::span<const events::Box> b,
+                                int64_t t_end_ns) {
+    observed_events.insert(observed_events.end(), e.begin(), e.end());
+    observed_boxes.insert(observed_boxes.end(), b.begin(), b.end());
+    ends.push_back(t_end_ns);
+  });
+  const auto streamed = drain(source, 3000);
+  Simulator sim(spin());
+  std::vector<events::Event> direct;
+  std::vector<events::Box> boxes;
+  sim.run_until(100'000'000, direct, boxes);
+  ASSERT_FALSE(boxes.empty());
+  EXPECT_TRUE(observed_events == streamed);
+  EXPECT_TRUE(observed_boxes == boxes);
+  ASSERT_EQ(ends.size(), 10u);  // 10 ms chunks
+  EXPECT_EQ(ends.front(), 10'000'000);
+  EXPECT_EQ(ends.back(), 100'000'000);
 }
 
 TEST(SimSource, GivenDriverParamsWhenRegisteredThenMakeSourceBuildsTheSimulator) {

@@ -11,6 +11,12 @@ add_executable(test_tools
   ${PROJECT_SOURCE_DIR}/tools/progress.cpp)
 target_include_directories(test_tools PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(test_tools PRIVATE evrace_events fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
+# `evrace demo`: the CLI runs (a model file written with the detector library) and the truth rule.
+if(TARGET evrace_detector AND TARGET evrace_train)
+  target_sources(test_tools PRIVATE test_cli_demo.cpp test_demo_truth.cpp
+    ${PROJECT_SOURCE_DIR}/tools/demo_truth.cpp)
+  target_link_libraries(test_tools PRIVATE evrace_detector evrace_train evrace_nn)
+endif()
 target_compile_definitions(test_tools PRIVATE
   EVRACE_BIN="$<TARGET_FILE:evrace>"
   EVRACE_SHARED_DATA_DIR="${EVRACE_SHARED_DATA_DIR}")
@@ -22,3 +28,4 @@ gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 60)
 add_test(NAME evrace_help COMMAND $<TARGET_FILE:evrace> --help)
 add_test(NAME evrace_info_help COMMAND $<TARGET_FILE:evrace> info --help)
 add_test(NAME evrace_convert_help COMMAND $<TARGET_FILE:evrace> convert --help)
+add_test(NAME evrace_demo_help COMMAND $<TARGET_FILE:evrace> demo --help)

@@ -39,20 +39,25 @@ DetectorConfig load_detector_config(const std::string& path,
 }
 
 std::filesystem::path resolve_model_path(const std::string& model) {
+  return resolve_model_path(model, EVRACE_SOURCE_DIR);
+}
+
+std::filesystem::path resolve_model_path(const std::string& model, const std::filesystem::path& source_dir) {
   const std::filesystem::path p(model);
   if (std::filesystem::is_regular_file(p)) return p;
   std::filesystem::path in_tree;
   if (p.is_relative()) {
-    in_tree = std::filesystem::path(EVRACE_SOURCE_DIR) / p;
+    in_tree = source_dir / p;
     if (std::filesystem::is_regular_file(in_tree)) return in_tree;
   }
   const std::string tried =
       in_tree.empty() ? p.string() : fmt::format("{} (nor {})", p.string(), in_tree.string());
   if (model == DetectorConfig{}.model) {
     throw std::runtime_error(fmt::format(
-        "model file {} not found: the trained gate detector is not shipped yet (issue 6); pass "
-        "one with --model FILE (or -p model:=FILE), or --random-init SEED for a random network",
-        tried));
+        "model file {} not found: the trained gate detector ships in the source tree as {} (see "
+        "docs/MODEL.md); pass one with --model FILE (or -p model:=FILE), or --random-init SEED for a "
+        "random network",
+        tried, DetectorConfig{}.model));
   }
   throw std::runtime_error(fmt::format("model file {} not found", tried));
 }

@@ -39,6 +39,7 @@ bool SimSource::read(std::vector<events::Event>& out, size_t max_events) {
     pending_pos_ = 0;
     boxes_.clear();
     sim_->run_until(std::min(sim_->time_ns() + kChunkNs, end_ns), pending_, boxes_);
+    if (observer_) observer_(pending_, boxes_, sim_->time_ns());
   }
   const size_t n = std::min(max_events, pending_.size() - pending_pos_);
   const auto first = pending_.begin() + static_cast<std::ptrdiff_t>(pending_pos_);

@@ -48,8 +48,11 @@ DetectorConfig load_detector_config(const std::string& path,
                                     const std::vector<std::string>& overrides);
 
 // A relative model path is tried under the working directory, then under the source tree
-// (EVRACE_SOURCE_DIR). Throws std::runtime_error when neither exists; for the default model the
-// message says it is not shipped yet and how to pass another (--model) or use --random-init.
+// (EVRACE_SOURCE_DIR; the shipped model lives there as models/gate_detector.evnn). Throws
+// std::runtime_error when neither exists; for the default model the message says where the
+// shipped one belongs and how to pass another (--model) or use --random-init.
 std::filesystem::path resolve_model_path(const std::string& model);
+// The same with the source tree given (tests; a moved or installed binary).
+std::filesystem::path resolve_model_path(const std::string& model, const std::filesystem::path& source_dir);
 
 }  // namespace evrace::detector

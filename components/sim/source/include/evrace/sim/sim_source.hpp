@@ -1,21 +1,32 @@
 #pragma once
 // The simulator as a driver source (`evrace drive --source sim`): events of a Simulator streamed
-// in sensor-time order, chunk by chunk, as they are simulated (boxes are not part of the stream).
+// in sensor-time order, chunk by chunk, as they are simulated (boxes are not part of the stream;
+// set_chunk_observer() sees them, e.g. for a demo that scores detections against the truth).
 // rewind() restarts the same configuration and seed, so every pass gives the same events.
 // Target evrace_sim_source (links evrace_sim, evrace_sim_params and evrace_driver).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "evrace/driver/event_source.hpp"
+#include "evrace/events/boxes.hpp"
 #include "evrace/sim/simulator.hpp"
 
 namespace evrace::sim {
 
 class SimSource : public driver::EventSource {
  public:
+  // After each simulated chunk: its events, the truth boxes of its label ticks (one box per
+  // visible gate and tick; a tick with no gate has none) and the chunk's end time [ns]: every
+  // label tick <= t_end_ns has been labelled. Times restart at 0 after rewind().
+  using ChunkObserver = std::function<void(std::span<const events::Event> events,
+                                           std::span<const events::Box> boxes, int64_t t_end_ns)>;
+
   // duration_s: simulated seconds per pass (> 0); the random path is lengthened to cover it.
   // Throws std::invalid_argument naming the parameter for a bad duration or configuration.
   SimSource(const SimConfig& config, double duration_s, std::string origin = "built-in defaults");
@@ -26,6 +37,10 @@ class SimSource : public driver::EventSource {
   std::string name() const override;
 
   const Simulator& simulator() const { return *sim_; }
+  const SimConfig& config() const { return config_; }
+  // Called on the thread that calls read() (the driver's worker), so it must be cheap and
+  // thread-safe towards whoever reads what it stores. Set it before streaming starts.
+  void set_chunk_observer(ChunkObserver observer) { observer_ = std::move(observer); }
 
  private:
   SimConfig config_;
@@ -33,7 +48,8 @@ class SimSource : public driver::EventSource {
   std::string origin_;
   std::unique_ptr<Simulator> sim_;
   std::vector<events::Event> pending_;
-  std::vector<events::Box> boxes_;  // discarded
+  std::vector<events::Box> boxes_;  // the last chunk's, handed to observer_
+  ChunkObserver observer_;
   size_t pending_pos_ = 0;
 };
 
