@@ -32,6 +32,7 @@ struct TrainCli {
   int64_t lr_step = 0;
   double lr_gamma = 0.1;
   int64_t warmup = 0;
+  double output_init_std = 0.0;
   uint64_t seed = 1;
   int threads = 2;
   std::string config = "paper";
@@ -97,6 +98,7 @@ void run(const TrainCli& c) {
   o.lr_step_updates = c.lr_step;
   o.lr_gamma = c.lr_gamma;
   o.warmup_updates = c.warmup;
+  o.output_init_std = c.output_init_std;
   o.seed = c.seed;
   o.threads = c.threads;
   o.config = tr::model_preset(c.config);
@@ -155,6 +157,9 @@ void register_train(CLI::App& app) {
   cmd->add_option("--lr-step", c->lr_step, "Multiply the learning rate by --lr-gamma every N updates (0: constant)");
   cmd->add_option("--lr-gamma", c->lr_gamma, "Factor of the step schedule (default 0.1)");
   cmd->add_option("--warmup", c->warmup, "Ramp the learning rate up linearly over the first N updates (default 0: none)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--output-init-std", c->output_init_std,
+                  "Stages from scratch: draw the YOLO output layer's weights from normal(0, S) (default 0: He init)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", c->seed, "Seed of the initialisation and the lane order (default 1)");
   cmd->add_option("--threads", c->threads, "Engine threads (default 2)")->check(CLI::PositiveNumber);

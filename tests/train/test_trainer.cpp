@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "evrace/nn/model_file.hpp"
+#include "evrace/train/detector_model.hpp"
 #include "evrace/train/trainer.hpp"
 #include "synthetic_dataset.hpp"
 
@@ -79,6 +80,29 @@ TEST_F(TrainerFixture, GivenANegativeWarmup_WhenTrained_ThenTheErrorNamesIt) {
   o.warmup_updates = -1;
   const std::string e = error_of([&] { run_training(o); });
   EXPECT_NE(e.find("--warmup"), std::string::npos) << e;
+}
+
+TEST_F(TrainerFixture, GivenOutputInitStd_WhenTrainingFromScratch_ThenOnlyTheOutputLayerIsDrawnSmall) {
+  TrainOptions o = tiny(Stage::kSimVgg, "output_init");
+  o.output_init_std = 1e-6;
+  o.learning_rate = 1e-12;  // one update that moves nothing measurable
+  o.windows = o.lanes;
+  ASSERT_TRUE(run_training(o).finished);
+  DetectorModel trained = DetectorModel::load(o.out / "model.evnn");
+  DetectorModel fresh("sparse_vgg", o.config);
+  fresh.model().initialize(o.seed);
+  const auto a = trained.model().parameters();
+  const auto b = fresh.model().parameters();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    const float largest = a[k].value->cwiseAbs().maxCoeff();
+    if (a[k].name == "head.fc2.weight") {
+      EXPECT_LT(largest, 1e-5F);
+      EXPECT_GT(largest, 0.0F);
+    } else {
+      EXPECT_LT((*a[k].value - *b[k].value).cwiseAbs().maxCoeff(), 1e-6F) << a[k].name;
+    }
+  }
 }
 
 TEST_F(TrainerFixture, GivenTheSameSeed_WhenTrainedTwice_ThenLossCsvAndModelAreIdentical) {

@@ -7,6 +7,7 @@
 #include <fmt/core.h>
 
 #include "evrace/nn/model_file.hpp"
+#include "evrace/nn/random.hpp"
 #include "evrace/nn/yolo.hpp"
 #include "evrace/viz/plot.hpp"
 
@@ -25,6 +26,7 @@ void check_options(const TrainOptions& o) {
   if (!(o.lr_gamma > 0.0)) bad(fmt::format("--lr-gamma {} must be positive", o.lr_gamma));
   if (o.lr_step_updates < 0) bad(fmt::format("--lr-step {} must not be negative", o.lr_step_updates));
   if (o.warmup_updates < 0) bad(fmt::format("--warmup {} must not be negative", o.warmup_updates));
+  if (!(o.output_init_std >= 0.0)) bad(fmt::format("--output-init-std {} must not be negative", o.output_init_std));
   if (o.windows < 0) bad(fmt::format("--windows {} must not be negative", o.windows));
   if (o.windows == 0 && !(o.epochs > 0.0)) bad(fmt::format("--epochs {} must be positive", o.epochs));
   if (o.out.empty()) bad("--out RUN_DIR is required");
@@ -146,6 +148,12 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   }
   DetectorModel model(arch, config);
   model.model().initialize(o.seed);
+  if (init.empty() && o.output_init_std > 0.0) {
+    nn::Random rng(o.seed ^ 0x6f75747075745f69ULL);  // its own stream: the rest stays as initialise() made it
+    for (const nn::Parameter& p : model.model().parameters()) {
+      if (p.name == "head.fc2.weight") nn::fill_normal(*p.value, rng, o.output_init_std);
+    }
+  }
   if (!init.empty()) {
     if (init_arch != arch) {
       DetectorModel source = DetectorModel::load(init);

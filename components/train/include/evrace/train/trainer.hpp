@@ -38,6 +38,11 @@ struct TrainOptions {
   // warmup updates (0: none). Adam's first steps move every weight by about the full rate; on the
   // 8960-wide head layer that overshoots and kills ReLU units before the gradients settle.
   int64_t warmup_updates = 0;
+  // > 0: a stage that starts from scratch draws the YOLO output layer's weights (head.fc2) from
+  // normal(0, output_init_std) instead of He's normal(0, sqrt(2/1024)). He's scale makes the first
+  // outputs large (loss about 40); the gradient that shrinks them pushes every fc1 unit below zero
+  // and the 1024 ReLUs die (docs/MODEL.md). 0: the model's own initialisation.
+  double output_init_std = 0.0;
   uint64_t seed = 1;
   int32_t threads = 2;
   nn::ModelConfig config = nn::ModelConfig::paper();  // ignored when --init fixes it
