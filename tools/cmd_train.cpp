@@ -133,6 +133,17 @@ void run(const TrainCli& c) {
     fmt::print("validation AP {} (TP {}, FP {}) at epoch {:.2f}\n", std::isnan(v.ap) ? "-" : fmt::format("{:.3f}", v.ap),
                v.true_positives, v.false_positives, v.epoch);
   }
+  if (r.head.units > 0) {
+    fmt::print("head: {} of {} hidden units fire on the last batch\n", r.head.units_firing, r.head.units);
+    // Fewer than a tenth alive: the outputs hardly depend on the input any more (docs/MODEL.md).
+    if (r.head.units_firing * 10 < r.head.units) {
+      std::fflush(stdout);
+      fmt::print(stderr,
+                 "WARNING: the head collapsed ({} of {} units fire): its boxes barely depend on the events. "
+                 "Retrain with a lower --lr, --warmup and --output-init-std 0.01 (docs/MODEL.md)\n",
+                 r.head.units_firing, r.head.units);
+    }
+  }
   fmt::print("wrote {}/{{checkpoint/, loss.csv, loss.png{}}}\n", c.out, r.finished ? ", model.evnn" : "");
   if (!r.finished && shutdown.stop_requested()) {
     fmt::print("interrupted at update {} of {}: continue with the same command and --resume\n", r.updates,

@@ -121,5 +121,27 @@ TEST(BatchEquivalence, GivenThePaperNetwork_WhenBackpropagatedBatched_ThenGradie
   expect_batch_gradient_is_sum_of_lanes("sparse_vgg", "paper");
 }
 
+// head_activity (detector_model.hpp): the collapse check `evrace train` prints at the end.
+void expect_head_activity_sees_a_collapse(const std::string& architecture) {
+  DetectorModel m(architecture, model_preset("tiny"));
+  m.model().initialize(3);
+  const events::PlaneMapping mapping({240, 180});
+  const auto w0 = random_window(21, 800), w1 = random_window(22, 800);
+  const nn::Tensor x = make_batch_input({&w0, &w1}, {&mapping, &mapping});
+  if (m.recurrent()) m.forward(x, {true, true}, nn::RunOptions{});  // a state to read
+  const HeadActivity healthy = head_activity(m, x);
+  EXPECT_EQ(healthy.units, model_preset("tiny").hidden_features);
+  EXPECT_GT(healthy.units_firing, 0) << architecture;
+  for (const nn::Parameter& p : m.model().parameters()) {
+    if (p.name == "head.fc1.bias") p.value->setConstant(-1e6F);
+  }
+  EXPECT_EQ(head_activity(m, x).units_firing, 0) << architecture;
+}
+
+TEST(HeadActivity, GivenAHealthyAndADeadHead_WhenCounted_ThenFiringUnitsAreSeenAndThenNone) {
+  expect_head_activity_sees_a_collapse("sparse_vgg");
+  expect_head_activity_sees_a_collapse("recurrent_detector");
+}
+
 }  // namespace
 }  // namespace evrace::train

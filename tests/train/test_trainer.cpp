@@ -75,6 +75,13 @@ TEST(LearningRate, GivenWarmupAndSteps_WhenAsked_ThenRampsLinearlyThenStepsDown)
   EXPECT_DOUBLE_EQ(learning_rate_at(o, 0), 1e-3);
 }
 
+TEST_F(TrainerFixture, GivenAFinishedRun_WhenReported_ThenTheHeadActivityOfTheLastBatchIsThere) {
+  const TrainResult r = run_training(tiny(Stage::kRealOnlyRnn, "head_activity"));
+  EXPECT_EQ(r.head.units, model_preset("tiny").hidden_features);
+  EXPECT_GE(r.head.units_firing, 0);
+  EXPECT_LE(r.head.units_firing, r.head.units);
+}
+
 TEST_F(TrainerFixture, GivenANegativeWarmup_WhenTrained_ThenTheErrorNamesIt) {
   TrainOptions o = tiny(Stage::kSimVgg, "warmup_run");
   o.warmup_updates = -1;

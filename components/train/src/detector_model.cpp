@@ -63,6 +63,30 @@ void DetectorModel::backward(const std::vector<nn::Tensor>& grad_outputs, const 
   rnn_->backward(grad_outputs, run);
 }
 
+HeadActivity head_activity(DetectorModel& model, const nn::Tensor& input) {
+  const nn::RunOptions run;  // eval mode, nothing recorded
+  nn::Tensor x;
+  nn::Sequential* head = nullptr;
+  if (model.vgg()) {
+    x = model.vgg()->backbone().forward(input, run);
+    head = &model.vgg()->head();
+  } else {
+    nn::RecurrentState state = model.state();
+    model.rnn()->forward(input, state, run);
+    x = state.h;
+    head = &model.rnn()->head();
+  }
+  // Head layers: sparse-to-dense, fc1, ReLU, fc2; count after the ReLU.
+  const auto& layers = head->layers();
+  for (size_t i = 0; i < 3 && i < layers.size(); ++i) x = layers[i]->forward(x, run);
+  HeadActivity a;
+  a.units = x.values.cols();
+  for (Eigen::Index k = 0; k < x.values.cols(); ++k) {
+    if ((x.values.col(k).array() > 0.0F).any()) ++a.units_firing;
+  }
+  return a;
+}
+
 nn::Tensor make_batch_input(const std::vector<const std::vector<events::Event>*>& windows,
                             const std::vector<const events::PlaneMapping*>& mappings) {
   if (windows.empty() || windows.size() != mappings.size()) {

@@ -223,6 +223,7 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   std::vector<nn::Tensor> grads;
   std::vector<std::vector<nn::Box>> truth(static_cast<size_t>(o.lanes));
   bool stopped = false;
+  nn::Tensor last_input;
   const int64_t windows_at_start = meta.step * o.lanes;
   while (meta.update < updates_total) {
     if ((o.stop_after_updates > 0 && meta.update >= o.stop_after_updates) || (o.interrupted && o.interrupted())) {
@@ -240,6 +241,7 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
         truth[l] = batch.windows[l].labels;
       }
       const nn::Tensor x = make_batch_input(windows, batch.mappings);
+      if (meta.update + 1 == updates_total && s + 1 == steps_per_update) last_input = x;  // head check
       nn::Tensor y = model.forward(x, batch.starts, run);
       const nn::YoloLoss loss = nn::yolo_loss(y.values.cast<double>(), truth, geometry);
       y.values = (loss.gradient / static_cast<double>(steps_per_update)).cast<float>();
@@ -292,6 +294,7 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   result.updates = meta.update;
   result.updates_total = updates_total;
   result.finished = finished;
+  if (last_input.sites != nullptr) result.head = head_activity(model, last_input);
   result.config = config;
   result.architecture = arch;
   return result;

@@ -46,6 +46,15 @@ class DetectorModel {
   nn::RecurrentState state_;
 };
 
+// How many of the head's hidden units (the ReLU after fc1) fire for any lane of `input`, run in
+// eval mode; the recurrent model reads a copy of its state (nothing changes). A head whose units
+// never fire gives the same boxes for every window: the collapse of docs/MODEL.md.
+struct HeadActivity {
+  int64_t units = 0;         // hidden units of the head
+  int64_t units_firing = 0;  // of them, positive for at least one lane
+};
+HeadActivity head_activity(DetectorModel& model, const nn::Tensor& input);
+
 // The network input of one window per lane, each placed by its own mapping.
 nn::Tensor make_batch_input(const std::vector<const std::vector<events::Event>*>& windows,
                             const std::vector<const events::PlaneMapping*>& mappings);

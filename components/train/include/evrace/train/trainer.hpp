@@ -79,6 +79,7 @@ struct TrainResult {
   int64_t updates = 0;
   int64_t updates_total = 0;
   bool finished = false;  // false when stopped by stop_after_updates
+  HeadActivity head;      // on the last batch, after the last update (eval mode)
   nn::ModelConfig config;
   std::string architecture;
 };
