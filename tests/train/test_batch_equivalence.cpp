@@ -70,7 +70,7 @@ void expect_batch_gradient_is_sum_of_lanes(const std::string& architecture, cons
   for (uint32_t s = 0; s < 3; ++s) windows.push_back(random_window(s + 11, 800));
   nn::RunOptions run;
   run.record = true;
-  const auto grads_of = [&](const std::vector<size_t>& lanes, Eigen::MatrixXf* upstream) {
+  const auto grads_of = [&](const std::vector<size_t>& lanes, const Eigen::MatrixXf& upstream) {
     DetectorModel m(architecture, model_preset(preset));
     m.model().initialize(3);
     m.model().zero_grad();
@@ -82,7 +82,7 @@ void expect_batch_gradient_is_sum_of_lanes(const std::string& architecture, cons
     }
     nn::Tensor y = m.forward(make_batch_input(ptrs, maps), std::vector<bool>(lanes.size(), true), run);
     for (size_t k = 0; k < lanes.size(); ++k) {
-      y.values.row(static_cast<Eigen::Index>(k)) = upstream->row(static_cast<Eigen::Index>(lanes[k]));
+      y.values.row(static_cast<Eigen::Index>(k)) = upstream.row(static_cast<Eigen::Index>(lanes[k]));
     }
     m.backward({y}, run);
     std::vector<Eigen::MatrixXf> out;
@@ -94,10 +94,10 @@ void expect_batch_gradient_is_sum_of_lanes(const std::string& architecture, cons
   Eigen::MatrixXf upstream(3, model_preset(preset).outputs());
   for (Eigen::Index r = 0; r < upstream.rows(); ++r)
     for (Eigen::Index c = 0; c < upstream.cols(); ++c) upstream(r, c) = normal(rng);
-  const auto batch = grads_of({0, 1, 2}, &upstream);
-  auto sum = grads_of({0}, &upstream);
+  const auto batch = grads_of({0, 1, 2}, upstream);
+  auto sum = grads_of({0}, upstream);
   for (size_t l = 1; l < 3; ++l) {
-    const auto one = grads_of({l}, &upstream);
+    const auto one = grads_of({l}, upstream);
     for (size_t p = 0; p < sum.size(); ++p) sum[p] += one[p];
   }
   DetectorModel names(architecture, model_preset(preset));

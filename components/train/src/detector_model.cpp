@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "evrace/nn/model_file.hpp"
+#include "evrace/nn/relu.hpp"
 
 namespace evrace::train {
 
@@ -76,9 +77,11 @@ HeadActivity head_activity(DetectorModel& model, const nn::Tensor& input) {
     x = state.h;
     head = &model.rnn()->head();
   }
-  // Head layers: sparse-to-dense, fc1, ReLU, fc2; count after the ReLU.
-  const auto& layers = head->layers();
-  for (size_t i = 0; i < 3 && i < layers.size(); ++i) x = layers[i]->forward(x, run);
+  // Run the head up to its hidden ReLU (sparse-to-dense, fc1, ReLU) and count there.
+  for (const auto& layer : head->layers()) {
+    x = layer->forward(x, run);
+    if (dynamic_cast<const nn::ReLU*>(layer.get()) != nullptr) break;
+  }
   HeadActivity a;
   a.units = x.values.cols();
   for (Eigen::Index k = 0; k < x.values.cols(); ++k) {

@@ -148,13 +148,14 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   }
   DetectorModel model(arch, config);
   model.model().initialize(o.seed);
-  if (init.empty() && o.output_init_std > 0.0) {
-    nn::Random rng(o.seed ^ 0x6f75747075745f69ULL);  // its own stream: the rest stays as initialise() made it
-    for (const nn::Parameter& p : model.model().parameters()) {
-      if (p.name == "head.fc2.weight") nn::fill_normal(*p.value, rng, o.output_init_std);
+  if (init.empty()) {
+    if (o.output_init_std > 0.0) {
+      nn::Random rng(o.seed ^ 0x6f75747075745f69ULL);  // its own stream: the rest stays as initialise() made it
+      for (const nn::Parameter& p : model.model().parameters()) {
+        if (p.name == "head.fc2.weight") nn::fill_normal(*p.value, rng, o.output_init_std);
+      }
     }
-  }
-  if (!init.empty()) {
+  } else {
     if (init_arch != arch) {
       DetectorModel source = DetectorModel::load(init);
       nn::carry_over_weights(*source.vgg(), *model.rnn());
