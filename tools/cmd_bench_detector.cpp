@@ -52,6 +52,7 @@ struct BenchDetectorOptions {
   bool no_dense = false;
   bool no_train = false;
   bool portable_kernels = false;
+  bool float_weights = false;  // keep the head's float weights (no half copies)
   std::string kernels = "widest";  // widest, avx512, avx2, portable
   std::string json_path;
 };
@@ -181,8 +182,9 @@ double gflops(const PathResult& r, const std::vector<double>& times) {
   return 2.0 * r.multiply_adds / (total_ms * 1e6);
 }
 
+// `profile` (may be null) collects the per-layer wall times of the timed windows.
 PathResult run_sparse(nn::RecurrentDetector& model, const std::vector<events::SparseInput>& windows, int threads,
-                      int warmup, std::vector<WindowWork>* work) {
+                      int warmup, std::vector<WindowWork>* work, nn::LayerProfile* profile) {
   std::unique_ptr<nn::ThreadPool> pool = threads > 1 ? std::make_unique<nn::ThreadPool>(threads) : nullptr;
   nn::RunOptions run;
   run.pool = pool.get();
@@ -193,6 +195,7 @@ PathResult run_sparse(nn::RecurrentDetector& model, const std::vector<events::Sp
   PathResult r;
   r.path = "sparse";
   r.threads = threads;
+  run.profile = profile;
   ProgressBar bar(fmt::format("sparse, {} thread(s)", threads), windows.size(), ProgressBar::Unit::Items,
                   ProgressBar::Mode::Auto, stderr, "windows");
   for (const events::SparseInput& window : windows) {
@@ -300,6 +303,21 @@ TrainResult run_training(nn::RecurrentDetector& model, const std::vector<events:
   return r;
 }
 
+// Where the sparse forward's time goes, per layer (mean ms per window and share of the window).
+void print_profile(const nn::LayerProfile& profile, const PathResult& run) {
+  const auto n = static_cast<double>(run.ms.size());
+  double window_ms = 0;
+  for (double t : run.ms) window_ms += t;
+  window_ms /= n;
+  fmt::print("\nwhere a window's time goes (sparse, {} thread(s), mean over the windows):\n", run.threads);
+  for (const nn::LayerProfile::Entry& e : profile.entries()) {
+    fmt::print("  {:<16} {:>7.2f} ms {:>5.1f} %\n", e.name, e.ms / n, 100.0 * e.ms / n / window_ms);
+  }
+  const double rest = window_ms - profile.total_ms() / n;
+  fmt::print("  {:<16} {:>7.2f} ms {:>5.1f} %   (active set of the input, YOLO decoding)\n", "outside layers", rest,
+             100.0 * rest / window_ms);
+}
+
 void run_bench_detector(const BenchDetectorOptions& o) {
   if (o.windows < 1 || o.warmup < 0 || o.window_events < 1 || o.train_lanes < 1 || o.train_steps < 1) {
     throw std::invalid_argument(fmt::format("bench detector: --windows {}, --warmup {}, --window-events {}, "
@@ -328,6 +346,8 @@ void run_bench_detector(const BenchDetectorOptions& o) {
   } else {
     nn::load_model(o.model_path, model);
   }
+  // As the detector runs it (DetectorModel): an fp16 model's head from half weight copies.
+  const int half_layers = o.float_weights ? 0 : nn::use_half_weights(model.head());
   if (config.rows != static_cast<int32_t>(events::kPlaneRows) || config.cols != static_cast<int32_t>(events::kPlaneCols)) {
     throw std::runtime_error(fmt::format("bench detector: model plane {} x {}, the event plane is {} x {}", config.rows,
                                          config.cols, events::kPlaneRows, events::kPlaneCols));
@@ -341,9 +361,11 @@ void run_bench_detector(const BenchDetectorOptions& o) {
   const double rss_before = proc_status_mib("VmRSS:");
   std::vector<PathResult> results;
   std::vector<WindowWork> work;
+  nn::LayerProfile profile;  // of the first thread count
   for (int t : o.threads) {
     reset_peak_memory();
-    results.push_back(run_sparse(model, windows, t, o.warmup, work.empty() ? &work : nullptr));
+    const bool first = work.empty();
+    results.push_back(run_sparse(model, windows, t, o.warmup, first ? &work : nullptr, first ? &profile : nullptr));
     results.back().peak_mib = proc_status_mib("VmHWM:");
   }
   if (!o.no_dense) {
@@ -371,6 +393,10 @@ void run_bench_detector(const BenchDetectorOptions& o) {
                                    ? fmt::format("vector ({} row-pointer GEMM)",
                                                  nn::kernel_set_name(nn::active_kernel_set()))
                                    : std::string("portable (Eigen GEMM on gathered rows)"));
+  fmt::print("head: {} of 2 fully connected layers from half weight copies{}\n", half_layers,
+             half_layers > 0 ? ""
+             : o.float_weights ? " (--float-weights)"
+                               : " (the weights are not all halves: an fp16 model file has them)");
   fmt::print("\nactive sites per stage (mean over the windows; min - max):\n");
   for (size_t s = 0; s < kStageNames.size(); ++s) {
     double sum = 0;
@@ -382,6 +408,7 @@ void run_bench_detector(const BenchDetectorOptions& o) {
     }
     fmt::print("  {:<16} {:>8.0f}   ({} - {})\n", kStageNames[s], sum / static_cast<double>(work.size()), lo, hi);
   }
+  print_profile(profile, results.front());
   fmt::print("\n{:<7} {:>7} {:>10} {:>8} {:>12} {:>9} {:>12} {:>12} {:>9}\n", "path", "threads", "median ms",
              "p90 ms", "median CPU ms", "GMAC/win", "GFLOP/s wall", "GFLOP/s CPU", "peak MiB");
   for (const PathResult& r : results) {
@@ -442,10 +469,14 @@ void run_bench_detector(const BenchDetectorOptions& o) {
     j["peak_reset"] = can_reset;
     j["vector_kernels"] = nn::vector_kernels_active();
     j["kernel_set"] = nn::kernel_set_name(nn::active_kernel_set());
+    j["half_weight_layers"] = half_layers;
     for (size_t s = 0; s < kStageNames.size(); ++s) {
       nlohmann::json per;
       for (const WindowWork& w : work) per.push_back(w.sites[s]);
       j["active_sites"][kStageNames[s]] = per;
+    }
+    for (const nn::LayerProfile::Entry& e : profile.entries()) {
+      j["layers"].push_back({{"layer", e.name}, {"ms_per_window", e.ms / static_cast<double>(e.calls)}});
     }
     for (const PathResult& r : results) {
       j["inference"].push_back({{"path", r.path}, {"threads", r.threads}, {"ms", r.ms},
@@ -492,6 +523,8 @@ void register_bench_detector(CLI::App& bench) {
       ->capture_default_str();
   cmd->add_flag("--no-dense", options->no_dense, "Skip the dense path");
   cmd->add_flag("--no-train", options->no_train, "Skip the training measurement");
+  cmd->add_flag("--float-weights", options->float_weights,
+                "Keep the head's float weights even for an fp16 model (the detector uses half copies)");
   cmd->add_flag("--portable-kernels", options->portable_kernels,
                 "Use the portable Eigen kernels even where the AVX2/FMA ones are available");
   cmd->add_option("--kernels", options->kernels,

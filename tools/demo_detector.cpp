@@ -107,7 +107,7 @@ void run_detector_demo(const DetectorDemoOptions& o) {
   const events::Resolution sensor{plan.config.camera.width, plan.config.camera.height};
   std::unique_ptr<detector::DetectorModel> model = load_model(o, config, sensor);
   const std::string model_text = fmt::format("{}: {}, {} parameters, plane {}x{}", model->source(),
-                                             model->architecture(), model->model().parameter_count(),
+                                             model->architecture(), model->parameter_count(),
                                              model->config().rows, model->config().cols);
 
   const fs::path out_dir(o.out_dir);

@@ -48,33 +48,52 @@ train() {  # name, then evrace train options
   stamp "$name end"
 }
 
-# Learning rates: 10x the paper's 1e-4 for the stages that start from scratch (the budget is a few
-# thousand updates, not the paper's many epochs); the recurrent stages update once per 20 windows
-# x 15 lanes (200 updates here), so they get 1e-3 too, after a short warm-up (Adam's first steps
-# move every weight by the full rate), stepped down near the end.
+# Learning rates: the paper's 1e-4 for the stages that start from scratch, after a 100-update
+# warm-up and with the YOLO output layer drawn small (--output-init-std 0.01). The faster 1e-3 of
+# the first recipe killed the head: its first updates, on a loss near 40 from the He-initialised
+# output layer, switched off all but 2-3 of the 1024 fc1 units for good (docs/MODEL.md). The
+# recurrent stages update once per 20 windows x 15 lanes (about 100-200 updates here), so they take
+# 3e-4 after a short warm-up, stepped down near the end.
 transfer_chain() {
-  train s1_sim_vgg --stage sim-vgg --data sim --windows "$(windows 18000)" --lr 1e-3 --lr-step "$(windows 900)" --lr-gamma 0.3
+  train s1_sim_vgg --stage sim-vgg --data sim --windows "$(windows 18000)" --lr 1e-4 --warmup 100 \
+    --output-init-std 0.01 --lr-step "$(windows 900)" --lr-gamma 0.3
   train s2_real_vgg --stage real-vgg --data real --init runs/s1_sim_vgg --windows "$(windows 15000)" \
-    --lr 3e-4 --lr-step "$(windows 700)" --lr-gamma 0.3
+    --lr 1e-4 --warmup 50 --lr-step "$(windows 700)" --lr-gamma 0.3
+  evaluate s2_real_vgg 1
   train s3_rnn_transfer --stage rnn-transfer --data real --init runs/s2_real_vgg --windows "$(windows 60000)" \
-    --lr 1e-3 --warmup "$(windows 20)" --lr-step "$(windows 140)" --lr-gamma 0.3 --fp16
+    --lr 3e-4 --warmup "$(windows 20)" --lr-step "$(windows 140)" --lr-gamma 0.3 --fp16
 }
 baseline_chain() {
-  train r_vgg --stage real-only-vgg --data real --windows "$(windows 30000)" --lr 1e-3 --lr-step "$(windows 1500)" --lr-gamma 0.3
-  train r_rnn --stage real-only-rnn --data real --windows "$(windows 60000)" --lr 1e-3 --warmup "$(windows 20)" \
-    --lr-step "$(windows 140)" --lr-gamma 0.3 --fp16
+  train r_vgg --stage real-only-vgg --data real --windows "$(windows 30000)" --lr 1e-4 --warmup 100 \
+    --output-init-std 0.01 --lr-step "$(windows 1500)" --lr-gamma 0.3
+  evaluate r_vgg 1
+  train r_rnn --stage real-only-rnn --data real --windows "$(windows 30000)" --lr 3e-4 --warmup "$(windows 20)" \
+    --output-init-std 0.01 --lr-step "$(windows 70)" --lr-gamma 0.3 --fp16
 }
+
+# AP on the held-out test set (SPEC.md section 7), one report per model, so that a model is
+# evaluated as soon as it exists and the other chain keeps the second core busy.
+evaluate() {  # run name, engine threads
+  local name=$1 threads=$2
+  if [ -f "eval_$name.json" ]; then return; fi
+  stamp "eval $name start"
+  "$evrace" eval --data realtest/test --threads "$threads" --no-progress --per-recording \
+    --model "runs/$name/model.evnn" --json "eval_$name.json" --pr-png "pr_$name.png" > "eval_$name.txt" 2>&1
+  stamp "eval $name end"
+}
+
 transfer_chain &
 a=$!
 baseline_chain &
 b=$!
 wait $a
 wait $b
-
-stamp eval
-"$evrace" eval --data realtest/test --threads 2 --no-progress --per-recording \
-  --model runs/r_vgg/model.evnn --model runs/r_rnn/model.evnn \
-  --model runs/s2_real_vgg/model.evnn --model runs/s3_rnn_transfer/model.evnn \
-  --json eval.json --pr-png pr.png | tee eval.txt
+evaluate s3_rnn_transfer 1 &
+a=$!
+evaluate r_rnn 1 &
+b=$!
+wait $a
+wait $b
+cat eval_*.txt
 stamp done
 echo "train_recipe: the shipped model is $out/runs/s3_rnn_transfer/model.evnn"

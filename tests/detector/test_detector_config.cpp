@@ -5,6 +5,7 @@
 #include "evrace/core/params.hpp"
 #include "evrace/detector/detector_config.hpp"
 #include "evrace/detector/detector_model.hpp"
+#include "evrace/nn/half_weights.hpp"
 
 namespace evrace::detector {
 namespace {
@@ -86,7 +87,11 @@ TEST(ResolveModelPath, GivenTheDefault_WhenResolved_ThenTheShippedRecurrentPaper
   const auto model = load_detector_model(p, 1);
   EXPECT_EQ(model->architecture(), "recurrent_detector");
   EXPECT_TRUE(model->recurrent());
+  EXPECT_EQ(model->parameter_count(), 14'880'353);
+  // An fp16 file: both head layers run from half weight copies where the CPU has F16C.
+  EXPECT_EQ(model->half_weight_layers(), nn::half_weights_supported() ? 2 : 0);
   EXPECT_EQ(model->model().parameter_count(), 14'880'353);
+  EXPECT_EQ(model->half_weight_layers(), 0);  // the parameters were handed out: copies dropped
 }
 
 TEST(ResolveModelPath, GivenRelativePathInSourceTree_WhenResolved_ThenFoundThere) {

@@ -8,6 +8,16 @@
 
 namespace evrace::nn::testing {
 
+ModelConfig tiny_network_config() {
+  ModelConfig c;
+  c.rows = 63;  // 63 -> 31 -> 15 -> 7 -> 3 -> 1
+  c.cols = 95;  // 95 -> 47 -> 23 -> 11 -> 5 -> 2
+  c.channels = {3, 4, 5, 6, 7};
+  c.reduce_channels = 5;
+  c.hidden_features = 9;
+  return c;
+}
+
 ActiveSetPtr random_active_set(Random& rng, int batch, int rows, int cols, double density) {
   std::vector<Site> sites;
   for (int b = 0; b < batch; ++b)

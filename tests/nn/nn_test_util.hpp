@@ -6,10 +6,14 @@
 #include <string>
 
 #include "dense_reference.hpp"
+#include "evrace/nn/models.hpp"
 #include "evrace/nn/random.hpp"
 #include "evrace/nn/tensor.hpp"
 
 namespace evrace::nn::testing {
+
+// The paper network's structure at tiny channel counts on a 63 x 95 plane (grid 1 x 2).
+ModelConfig tiny_network_config();
 
 // Each site of the batch x rows x cols plane active with probability `density`.
 ActiveSetPtr random_active_set(Random& rng, int batch, int rows, int cols, double density);

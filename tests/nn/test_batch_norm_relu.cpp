@@ -65,6 +65,26 @@ TEST(BatchNormReLU, GivenEvalMode_WhenForward_ThenUsesRunningStatsAndLeavesThemU
   EXPECT_EQ(bn.running_mean(), mean_before);
 }
 
+TEST(BatchNormReLU, GivenEvalMode_WhenInferenceAndRecordingForward_ThenBitIdenticalOutputs) {
+  // The inference forward is a one-pass copy of the recording one: validation during training
+  // and the detector must see the same bits.
+  Random rng(44);
+  const Tensor x = random_sparse(rng, 2, 20, 30, 16, 0.3);
+  BatchNormReLU bn(16);
+  randomise(bn, rng);
+  RunOptions infer;
+  RunOptions record;
+  record.record = true;
+  const Tensor a = bn.forward(x, infer);
+  const Tensor b = bn.forward(x, record);
+  EXPECT_EQ(a.sites, x.sites);
+  EXPECT_EQ(a.channels, 16);
+  ASSERT_TRUE(a.values == b.values);
+  EXPECT_EQ(bn.saved_count(), 1U);
+  EXPECT_GT((a.values.array() > 0.0F).count(), 0);
+  EXPECT_GT((a.values.array() == 0.0F).count(), 0);  // the ReLU clips some
+}
+
 TEST(BatchNormReLU, GivenKnownBatch_WhenTraining_ThenRunningVarianceIsUnbiased) {
   const ActiveSetPtr sites = ActiveSet::create(1, 2, 1, {{0, 0, 0}, {0, 0, 1}});
   Matrix v(2, 1);

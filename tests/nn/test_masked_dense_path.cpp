@@ -14,15 +14,7 @@
 namespace evrace::nn {
 namespace {
 
-ModelConfig tiny_config() {
-  ModelConfig c;
-  c.rows = 63;  // 63 -> 31 -> 15 -> 7 -> 3 -> 1
-  c.cols = 95;  // 95 -> 47 -> 23 -> 11 -> 5 -> 2
-  c.channels = {3, 4, 5, 6, 7};
-  c.reduce_channels = 5;
-  c.hidden_features = 9;
-  return c;
-}
+ModelConfig tiny_config() { return testing::tiny_network_config(); }
 
 // Non-trivial running statistics, so the eval-mode batch norms are not the identity.
 void randomise_batch_norms(RecurrentDetector& model, Random& rng) {

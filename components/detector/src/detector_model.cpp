@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "evrace/nn/linear.hpp"
 #include "evrace/nn/model_file.hpp"
 
 namespace evrace::detector {
@@ -45,6 +46,17 @@ DetectorModel::DetectorModel(std::unique_ptr<nn::Model> model, int threads, std:
   }
   if (threads < 1) throw std::invalid_argument(fmt::format("DetectorModel: threads = {} (>= 1)", threads));
   if (threads > 1) pool_ = std::make_unique<nn::ThreadPool>(threads);
+  parameter_count_ = model_->parameter_count();
+  nn::use_half_weights(recurrent_ != nullptr ? recurrent_->head() : vgg_->head());
+}
+
+int DetectorModel::half_weight_layers() const {
+  int n = 0;
+  for (const auto& layer : (recurrent_ != nullptr ? recurrent_->head() : vgg_->head()).layers()) {
+    const auto* linear = dynamic_cast<const nn::Linear*>(layer.get());
+    n += linear != nullptr && linear->half_weights_active() ? 1 : 0;
+  }
+  return n;
 }
 
 std::vector<float> DetectorModel::forward(const nn::Tensor& input) {

@@ -76,15 +76,28 @@ Tensor BatchNormReLU::forward(const Tensor& input, const RunOptions& run) {
       inv_std[c] = static_cast<float>(1.0 / std::sqrt(static_cast<double>(running_var_(0, c)) + kEps));
     }
   }
+  Tensor out;
+  out.sites = input.sites;
+  out.channels = input.channels;
+  out.rows = input.rows;
+  out.cols = input.cols;
+  if (!run.record) {
+    // Inference: one pass, one allocation (the same float operations, in the same order, as the
+    // recording path below).
+    out.values = ((((input.values.rowwise() - mean).array().rowwise() * inv_std.array()).rowwise() *
+                   gamma_.row(0).array())
+                      .rowwise() +
+                  beta_.row(0).array())
+                     .max(0.0F)
+                     .matrix();
+    return out;
+  }
   Matrix normalised = (input.values.rowwise() - mean).array().rowwise() * inv_std.array();
-  Tensor out = zeros_like(input);
   out.values = ((normalised.array().rowwise() * gamma_.row(0).array()).rowwise() +
                 beta_.row(0).array())
                    .max(0.0F)
                    .matrix();
-  if (run.record) {
-    saved_.push_back({out, std::move(normalised), inv_std, batch_statistics});
-  }
+  saved_.push_back({out, std::move(normalised), inv_std, batch_statistics});
   return out;
 }
 

@@ -24,6 +24,7 @@ Linear::Linear(int32_t in_features, int32_t out_features, bool bias, std::string
 }
 
 std::vector<Parameter> Linear::parameters() {
+  half_.reset();  // the caller may change the weights through the pointers
   std::vector<Parameter> p{{name_ + ".weight", &weight_, &weight_grad_}};
   if (has_bias_) {
     p.push_back({name_ + ".bias", &bias_, &bias_grad_});
@@ -38,10 +39,21 @@ void Linear::initialize(Random& rng) {
   }
 }
 
+bool Linear::use_half_weights() {
+  half_.reset();
+  if (!half_weights_supported()) return false;
+  half_ = HalfWeights::exact_copy(weight_);
+  return half_.has_value();
+}
+
 Tensor Linear::forward(const Tensor& input, const RunOptions& run) {
   require_dense(input, in_features_, name_);
   Matrix out(input.values.rows(), out_features_);
-  out.noalias() = input.values * weight_;
+  if (half_ && !run.record && input.values.rows() <= kHalfBatch) {
+    half_->multiply(input.values, out, run.pool);
+  } else {
+    out.noalias() = input.values * weight_;
+  }
   if (has_bias_) {
     out.rowwise() += bias_.row(0);
   }

@@ -107,12 +107,18 @@ Tensor make_input(int32_t rows, int32_t cols, int32_t batch, std::span<const Sit
 }
 
 Tensor Sequential::forward(Tensor x, const RunOptions& run) {
-  for (auto& layer : layers_) x = layer->forward(x, run);
+  for (auto& layer : layers_) {
+    const ProfileScope scope(run.profile, run.profile != nullptr ? layer->name() : std::string());
+    x = layer->forward(x, run);
+  }
   return x;
 }
 
 Tensor Sequential::backward(Tensor grad, const RunOptions& run) {
-  for (auto it = layers_.rbegin(); it != layers_.rend(); ++it) grad = (*it)->backward(grad, run);
+  for (auto it = layers_.rbegin(); it != layers_.rend(); ++it) {
+    const ProfileScope scope(run.profile, run.profile != nullptr ? (*it)->name() + " (backward)" : std::string());
+    grad = (*it)->backward(grad, run);
+  }
   return grad;
 }
 
@@ -136,6 +142,14 @@ void Sequential::initialize(Random& rng) {
 
 void Sequential::clear_saved() {
   for (auto& layer : layers_) layer->clear_saved();
+}
+
+int use_half_weights(Sequential& layers) {
+  int switched = 0;
+  for (const auto& layer : layers.layers()) {
+    if (auto* linear = dynamic_cast<Linear*>(layer.get())) switched += linear->use_half_weights() ? 1 : 0;
+  }
+  return switched;
 }
 
 void Model::zero_grad() {
@@ -233,7 +247,11 @@ Tensor RecurrentDetector::forward(const Tensor& input, RecurrentState& state, co
                                 std::to_string(input.sites->batch_size()) + " lanes");
   }
   const Tensor h = state.empty() ? gru_.zero_state(x) : state.h;
-  Tensor h_new = gru_.step(x, h, run);
+  Tensor h_new;
+  {
+    const ProfileScope scope(run.profile, "gru");
+    h_new = gru_.step(x, h, run);
+  }
   if (run.record) steps_.push_back({h.sites, h_new.sites});
   Tensor out = head_.forward(h_new, run);
   state.h = std::move(h_new);
@@ -250,7 +268,11 @@ std::vector<Tensor> RecurrentDetector::backward(const std::vector<Tensor>& grad_
   for (size_t t = steps_.size(); t-- > 0;) {
     Tensor grad_h = head_.backward(grad_outputs[t], run);
     if (carried.sites) add_on_superset(grad_h, carried);
-    ConvGRU::Gradients g = gru_.backward(grad_h, run);
+    ConvGRU::Gradients g;
+    {
+      const ProfileScope scope(run.profile, "gru (backward)");
+      g = gru_.backward(grad_h, run);
+    }
     grad_inputs[t] = backbone_.backward(g.x, run);
     carried = std::move(g.h);
   }

@@ -19,7 +19,9 @@ class DetectorModel {
  public:
   // Takes a built (and loaded or initialised) model; threads >= 1. Throws std::invalid_argument
   // for an architecture the detector cannot run (dense_vgg) or a model that does not take
-  // [off, on] counts (input_channels != 2).
+  // [off, on] counts (input_channels != 2). The head's fully connected layers run from half
+  // copies of their weights where those are exactly halves (an fp16 model file): the same terms,
+  // half the memory traffic of the batch-1 products (nn/half_weights.hpp).
   DetectorModel(std::unique_ptr<nn::Model> model, int threads, std::string source);
 
   // One window's sparse input (batch 1) -> the YOLO outputs of that window (grid*11 values).
@@ -33,8 +35,13 @@ class DetectorModel {
   nn::YoloGeometry geometry() const;
   std::string architecture() const { return model_->architecture(); }
   const std::string& source() const { return source_; }  // file name or "random-init seed N"
+  // The network itself, for training-side code and tests. Taking its parameters() drops the half
+  // weight copies (they are how weights change): use parameter_count() for a count.
   nn::Model& model() { return *model_; }
+  int64_t parameter_count() const { return parameter_count_; }
   int threads() const { return pool_ ? pool_->threads() : 1; }
+  // Head layers now running from half weight copies (0 for fp32 weights or a CPU without F16C).
+  int half_weight_layers() const;
 
  private:
   std::unique_ptr<nn::Model> model_;
@@ -43,6 +50,7 @@ class DetectorModel {
   nn::RecurrentState state_;
   std::unique_ptr<nn::ThreadPool> pool_;  // null for one thread (the calling thread)
   std::string source_;
+  int64_t parameter_count_ = 0;
 };
 
 // Reads the header, builds the architecture it names with the file's ModelConfig and loads the

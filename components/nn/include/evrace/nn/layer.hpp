@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "evrace/nn/layer_profile.hpp"
 #include "evrace/nn/random.hpp"
 #include "evrace/nn/tensor.hpp"
 #include "evrace/nn/thread_pool.hpp"
@@ -17,6 +18,7 @@ struct RunOptions {
   bool training = false;  // batch statistics in batch norm (and running-stat updates)
   bool record = false;    // save what backward() needs
   ThreadPool* pool = nullptr;  // null: run on the calling thread
+  LayerProfile* profile = nullptr;  // non-null: per-layer wall times are added to it
 };
 
 struct Parameter {

@@ -4,7 +4,10 @@
 // is a dense [batch x out] vector tensor. Initialisation: normal(0, sqrt(2 / in)), bias 0 (SPEC.md
 // fixes only the convolutions; this is the same He rule for a 1x1 "kernel").
 
+#include <optional>
 #include <vector>
+
+#include "evrace/nn/half_weights.hpp"
 
 #include "evrace/nn/layer.hpp"
 
@@ -23,7 +26,18 @@ class Linear : public Layer {
   void clear_saved() override { saved_.clear(); }
   size_t saved_count() const override { return saved_.size(); }
 
-  Matrix& weight() { return weight_; }
+  // Inference from an exact half copy of the weight (HalfWeights): returns true when the copy is
+  // made (every weight is a half, the CPU has AVX2 + FMA + F16C). Forwards that do not record, of
+  // at most kHalfBatch samples, then use it. parameters() and weight() drop it: they are how
+  // weights change.
+  static constexpr Eigen::Index kHalfBatch = 2;
+  bool use_half_weights();
+  bool half_weights_active() const { return half_.has_value(); }
+
+  Matrix& weight() {
+    half_.reset();
+    return weight_;
+  }
   Matrix& bias() { return bias_; }
   Matrix& weight_grad() { return weight_grad_; }
   Matrix& bias_grad() { return bias_grad_; }
@@ -35,6 +49,7 @@ class Linear : public Layer {
   std::string name_;
   Matrix weight_, weight_grad_, bias_, bias_grad_;
   std::vector<Tensor> saved_;
+  std::optional<HalfWeights> half_;
 };
 
 }  // namespace evrace::nn

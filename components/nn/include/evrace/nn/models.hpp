@@ -84,6 +84,11 @@ class Sequential {
   std::vector<std::unique_ptr<Layer>> layers_;
 };
 
+// Switches every Linear layer of `layers` whose weights are exactly halves to its half copy for
+// inference (Linear::use_half_weights); returns how many did. For a model loaded from an fp16
+// file this changes only the summation order of the products, not their terms.
+int use_half_weights(Sequential& layers);
+
 // Common model surface (used by the optimiser and model files).
 class Model {
  public:
