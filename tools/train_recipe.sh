@@ -4,11 +4,11 @@
 #
 # Usage: bash tools/train_recipe.sh OUT_DIR [SCALE]
 #   OUT_DIR  work folder (data sets, runs, logs, tables); about 12 GB at SCALE 1
-#   SCALE    multiplies every stage's window count and step schedule (default 1: about 2 h on 2 cores)
+#   SCALE    multiplies every stage's window count and step schedule (default 1: about 1 h 40 min on 2 cores, plus 10 min of datagen)
 #
 # The two chains (transfer: sim-vgg -> real-vgg -> rnn-transfer; baselines: real-only-vgg ->
 # real-only-rnn) run side by side with one engine thread each: on this 2-core machine that gives
-# about 1.3x the throughput of one chain at two threads. Same seeds and thread counts give the
+# about twice the throughput of one chain at two threads. Same seeds and thread counts give the
 # same models bit for bit.
 set -euo pipefail
 
