@@ -15,8 +15,10 @@ detector:
     threads: 1                 # inference threads, 1..256 (outputs bit-identical for any count)
     max_gap_ms: 100.0          # [ms] a pause between events longer than this (or time going back)
                                # resets the recurrent state (live; offline with --reset-on-gap), 0.001..3.6e6
-    reset_on_drop: true        # live: a window skipped because inference fell behind (latest wins)
-                               # resets the state like lost packets do; false carries it across
+    reset_on_drop: false       # live: true = a window skipped because inference fell behind (latest
+                               # wins) resets the state like lost packets do; false (default) carries
+                               # it across: a reset every drop costs the recurrent model most of its
+                               # recall (docs/PERFORMANCE.md, evrace demo)
     window_queue: latest       # live: latest (skip windows while inference is busy) | lossless
                                # (the subscription waits; for bag replays and playback tests)
     input_topic: /event_camera/events    # EventPacket (evt3, mono, libcaer)

@@ -25,7 +25,7 @@ struct DetectorConfig {
   double nms_iou = 0.1;
   int threads = 1;            // inference threads (results are bit-identical for any count)
   double max_gap_ms = 100.0;  // a pause longer than this between events resets the GRU state
-  bool reset_on_drop = true;  // live: a dropped (skipped) window resets the state like a seq gap
+  bool reset_on_drop = false;  // live: true = a dropped (skipped) window resets the state like a seq gap
   // live: "latest" (drop windows while inference is busy) or "lossless" (the subscription waits:
   // bag replays through the live node, playback tests).
   std::string window_queue = "latest";

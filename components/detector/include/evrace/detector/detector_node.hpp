@@ -8,7 +8,7 @@
 // Threads: the DDS listener only decodes and cuts windows (PacketIntake) and hands each completed
 // window to a LatestWindowQueue; one inference thread takes the newest window, runs it and
 // publishes. Windows replaced while the inference thread was busy are dropped and counted
-// (latest wins); with reset_on_drop the state restarts after a drop.
+// (latest wins); with reset_on_drop the state restarts after a drop (default: it carries over).
 
 #include <atomic>
 #include <chrono>
