@@ -11,6 +11,7 @@
 
 #include "evrace/detector/detector_model.hpp"
 #include "evrace/nn/model_file.hpp"
+#include "detector_test_util.hpp"
 #include "test_cli_support.hpp"
 
 namespace evrace::tools::test {
@@ -21,13 +22,7 @@ namespace fs = std::filesystem;
 // A tiny network on the paper's plane whose head ignores its input: every window decodes to the
 // same plane-filling box (score sigmoid(3) = 0.95), so each processed window has one detection.
 fs::path write_constant_box_model(const fs::path& dir, int32_t rows = 191, int32_t cols = 255) {
-  nn::ModelConfig c;
-  c.rows = rows;
-  c.cols = cols;
-  c.channels = {2, 2, 2, 2, 2};
-  c.reduce_channels = 2;
-  c.hidden_features = 4;
-  auto model = detector::random_detector_model(5, 1, c);
+  auto model = detector::random_detector_model(5, 1, detector::test::tiny_config(rows, cols));
   for (const nn::Parameter& p : model->model().parameters()) {
     if (p.name == "head.fc2.weight") p.value->setZero();
     if (p.name == "head.fc2.bias") p.value->setConstant(3.0f);

@@ -27,11 +27,12 @@ class LayerProfile {
   std::vector<Entry> entries_;
 };
 
-// Times a scope into a profile (nothing when the profile is null).
+// Times a scope into a profile (nothing when the profile is null; callers then pass an empty
+// name, so that an unprofiled run builds no strings).
 class ProfileScope {
  public:
   ProfileScope(LayerProfile* profile, std::string name)
-      : profile_(profile), name_(profile != nullptr ? std::move(name) : std::string()),
+      : profile_(profile), name_(std::move(name)),
         start_(profile != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point()) {}
   ~ProfileScope() {
     if (profile_ == nullptr) return;
