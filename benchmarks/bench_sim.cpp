@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "evrace/sim/simd.hpp"
 #include "evrace/sim/simulator.hpp"
 
 namespace {
@@ -40,6 +41,21 @@ void run_sim(benchmark::State& state, SimConfig config) {
 
 void BM_SimDefaultRandomPath(benchmark::State& state) { run_sim(state, SimConfig{}); }
 BENCHMARK(BM_SimDefaultRandomPath)->Unit(benchmark::kMillisecond)->Iterations(30);
+
+// The default path at a fixed pixel-loop width: arg = simd_lanes (1 scalar, 4 SSE2, 8 AVX2; the
+// same events at every width), to compare the widths side by side.
+void BM_SimLanes(benchmark::State& state) {
+  const auto lanes = static_cast<int>(state.range(0));
+  if (lanes > evrace::sim::widest_simd_lanes()) {
+    state.SkipWithError("this CPU does not run that many lanes");
+    return;
+  }
+  SimConfig c;
+  c.render.simd_lanes = lanes;
+  c.events.simd_lanes = lanes;
+  run_sim(state, c);
+}
+BENCHMARK(BM_SimLanes)->Arg(1)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(30);
 
 // Sampling bound on the same seed and path: arg = flow_px_per_sample x 10 (0 = the older
 // log-change bound), to compare speed, event rate and boxes.

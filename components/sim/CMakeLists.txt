@@ -11,7 +11,10 @@ add_library(evrace_sim STATIC
   src/trajectory.cpp
   src/event_model.cpp
   src/simulator.cpp
-  src/dataset.cpp)
+  src/dataset.cpp
+  src/simd.cpp
+  src/render_kernels.cpp
+  src/event_kernels.cpp)
 target_include_directories(evrace_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(evrace_sim PUBLIC evrace_events Eigen3::Eigen fmt::fmt
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)

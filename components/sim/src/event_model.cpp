@@ -8,7 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "sse_math.hpp"
+#include "event_kernels.hpp"
+#include "evrace/sim/simd.hpp"
 
 namespace evrace::sim {
 
@@ -65,6 +66,7 @@ EventModel::EventModel(uint32_t width, uint32_t height, const EventModelConfig& 
                        uint64_t seed)
     : width_(width), height_(height), config_(config), seed_(seed), noise_rng_(seed ^ 0x5eedull) {
   validate(config);
+  lanes_ = resolve_simd_lanes(config.simd_lanes, "event model");
   if (width == 0 || height == 0 || width > 16384 || height > 16384) {
     throw std::invalid_argument(fmt::format("event model size {}x{} is not valid", width, height));
   }
@@ -257,52 +259,21 @@ void EventModel::step(const float* intensity, int64_t t_ns, std::vector<events::
   const auto leak_dt = static_cast<float>(dt);
   float max_change = 0;
   size_t i = 0;
-#if defined(EVRACE_SIM_SSE2)
-  if (config_.simd) {
-    // Four pixels at a time, the scalar loop's operations in the same order (bit-identical).
-    using namespace sse;
-    const float t_dn = static_cast<float>(config_.lin_log_dn);
-    const __m128 t = _mm_set1_ps(t_dn), ln_t = _mm_set1_ps(fast_ln(t_dn));
-    const __m128 amax = _mm_set1_ps(a_max), ib = _mm_set1_ps(inv_bright);
-    const __m128 lo = _mm_set1_ps(min_ratio), one = _mm_set1_ps(1.0f);
-    const __m128 ldt = _mm_set1_ps(leak_dt);
-    __m128 vmax = _mm_setzero_ps();
-    for (; i + 4 <= n; i += 4) {
-      const __m128 in = _mm_loadu_ps(intensity + i);
-      const __m128 lin = _mm_add_ps(ln_t, _mm_div_ps(_mm_sub_ps(in, t), t));
-      const __m128 target = select(_mm_cmpge_ps(in, t), sse::fast_ln(in), lin);
-      const __m128 lp0 = _mm_loadu_ps(lp_.data() + i);
-      __m128 lp1 = target;
-      if (filter) {
-        const __m128 a = _mm_mul_ps(amax, std_min(std_max(_mm_mul_ps(in, ib), lo), one));
-        lp1 = _mm_div_ps(_mm_add_ps(lp0, _mm_mul_ps(a, target)), _mm_add_ps(one, a));
-      }
-      _mm_storeu_ps(next + i, lp1);
-      vmax = _mm_max_ps(vmax, abs_ps(_mm_sub_ps(lp1, lp0)));
-      const __m128 ref = _mm_loadu_ps(ref_.data() + i);
-      const __m128 drift = _mm_mul_ps(_mm_loadu_ps(leak_.data() + i), ldt);
-      const __m128 d0 = _mm_sub_ps(lp0, ref);
-      const __m128 d1 = _mm_add_ps(_mm_sub_ps(lp1, ref), drift);
-      const __m128 con = _mm_loadu_ps(c_on_.data() + i);
-      // -C_off by the sign bit (exactly the scalar negation).
-      const __m128 coff = _mm_xor_ps(_mm_loadu_ps(c_off_.data() + i), _mm_set1_ps(-0.0f));
-      const __m128 quiet = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(d0, con), _mm_cmplt_ps(d1, con)),
-                                      _mm_and_ps(_mm_cmpgt_ps(d0, coff), _mm_cmpgt_ps(d1, coff)));
-      _mm_storeu_ps(ref_.data() + i, select(quiet, _mm_sub_ps(ref, drift), ref));
-      const int busy = ~_mm_movemask_ps(quiet) & 0xf;
-      if (busy == 0) continue;
-      float lp0s[4], lp1s[4];
-      _mm_storeu_ps(lp0s, lp0);
-      _mm_storeu_ps(lp1s, lp1);
-      for (int k = 0; k < 4; ++k) {
-        if (busy & (1 << k)) emit_pixel(i + k, dt, t0_ns, lp0s[k], lp1s[k], out);
-      }
+  if (lanes_ > 1) {
+    // The lanes write next[] and the quiet pixels' drift; the others are resolved here, in pixel
+    // order as in the scalar loop (the same events in the same order).
+    const kernels::LogStep ls{intensity, lp_.data(), next, ref_.data(), leak_.data(),
+                              c_on_.data(), c_off_.data(), static_cast<float>(config_.lin_log_dn),
+                              fast_ln(static_cast<float>(config_.lin_log_dn)), a_max, inv_bright,
+                              min_ratio, leak_dt, filter};
+    busy_.resize(n);
+    size_t n_busy = 0;
+    i = kernels::log_step(lanes_, ls, n, max_change, busy_.data(), n_busy);
+    for (size_t k = 0; k < n_busy; ++k) {
+      const size_t p = busy_[k];
+      emit_pixel(p, dt, t0_ns, lp_[p], next[p], out);
     }
-    float lanes[4];
-    _mm_storeu_ps(lanes, vmax);
-    max_change = std::max({lanes[0], lanes[1], lanes[2], lanes[3]});
   }
-#endif
   for (; i < n; ++i) {
     const float target = log_response(intensity[i]);
     const float lp0 = lp_[i];

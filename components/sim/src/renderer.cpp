@@ -8,7 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "sse_math.hpp"
+#include "evrace/sim/simd.hpp"
+#include "render_kernels.hpp"
 
 namespace evrace::sim {
 
@@ -62,6 +63,7 @@ Renderer::Renderer(const PinholeCamera& camera, const RenderConfig& config)
   if (config.aa_grid < 1 || config.aa_grid > 8) {
     throw std::invalid_argument(fmt::format("render aa_grid {} is not in 1..8", config.aa_grid));
   }
+  lanes_ = resolve_simd_lanes(config.simd_lanes, "render");
   const size_t n = static_cast<size_t>(camera.width) * camera.height;
   depth_.resize(n);
   edge_.resize(n);
@@ -146,148 +148,11 @@ inline float shade_plain(const Renderer::QuadForms& f, float inv_cell, float dar
   return dark + (bright - dark) * b_share;
 }
 
-#if defined(EVRACE_SIM_SSE2)
-// odd_fraction (texture.hpp) four lanes at a time as shade_run's 0/1-mask form (equal results).
-inline __m128 odd_sse(__m128 c, __m128 w) {
-  using namespace sse;
-  const __m128 one = _mm_set1_ps(1.0f), two = _mm_set1_ps(2.0f), half = _mm_set1_ps(0.5f);
-  const __m128 zero = _mm_setzero_ps(), eps = _mm_set1_ps(1e-4f), four = _mm_set1_ps(4.0f);
-  auto integral = [&](__m128 a) {
-    const __m128 h = floor_ps(_mm_mul_ps(half, a));
-    return _mm_add_ps(h, std_max(_mm_sub_ps(_mm_sub_ps(a, _mm_mul_ps(two, h)), one), zero));
-  };
-  const __m128 r = _mm_sub_ps(c, _mm_mul_ps(two, floor_ps(_mm_mul_ps(half, c))));
-  const __m128 point = _mm_and_ps(_mm_cmpge_ps(r, one), one);
-  const __m128 wd = std_max(w, eps);
-  const __m128 hw = _mm_mul_ps(half, wd);
-  const __m128 box =
-      _mm_div_ps(_mm_sub_ps(integral(_mm_add_ps(c, hw)), integral(_mm_sub_ps(c, hw))), wd);
-  const __m128 tiny = _mm_and_ps(_mm_cmplt_ps(w, eps), one);
-  const __m128 wide = _mm_and_ps(_mm_cmpgt_ps(w, four), one);
-  const __m128 far = _mm_add_ps(_mm_mul_ps(wide, half), _mm_mul_ps(_mm_sub_ps(one, wide), box));
-  return _mm_add_ps(_mm_mul_ps(tiny, point), _mm_mul_ps(_mm_sub_ps(one, tiny), far));
-}
-
-// shade_plain (the scalar AA shade) for up to four quads at one pixel position, one per lane
-// (lanes past `count` repeat lane 0 and are not stored).
-void shade_plain_sse(const Renderer::QuadForms* const* f, const float* inv_cell, const float* dark,
-                     const float* bright, int count, float x, float y, float* out) {
-  const auto lane = [&](float Renderer::QuadForms::*m) {
-    const auto at = [&](int l) { return f[l < count ? l : 0]->*m; };
-    return _mm_setr_ps(at(0), at(1), at(2), at(3));
-  };
-  const auto per = [&](const float* v) {
-    const auto at = [&](int l) { return v[l < count ? l : 0]; };
-    return _mm_setr_ps(at(0), at(1), at(2), at(3));
-  };
-  const __m128 px = _mm_set1_ps(x), py = _mm_set1_ps(y), one = _mm_set1_ps(1.0f);
-  const __m128 wx = lane(&Renderer::QuadForms::wx), wy = lane(&Renderer::QuadForms::wy);
-  const __m128 ux = lane(&Renderer::QuadForms::ux), uy = lane(&Renderer::QuadForms::uy);
-  const __m128 vx = lane(&Renderer::QuadForms::vx), vy = lane(&Renderer::QuadForms::vy);
-  const auto lin = [&](__m128 a, __m128 b, __m128 c) {
-    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(a, px), _mm_mul_ps(b, py)), c);
-  };
-  const __m128 inv = _mm_div_ps(one, lin(wx, wy, lane(&Renderer::QuadForms::w0)));
-  const __m128 u = _mm_mul_ps(lin(ux, uy, lane(&Renderer::QuadForms::u0)), inv);
-  const __m128 v = _mm_mul_ps(lin(vx, vy, lane(&Renderer::QuadForms::v0)), inv);
-  const __m128 fu = _mm_add_ps(sse::abs_ps(_mm_mul_ps(_mm_sub_ps(ux, _mm_mul_ps(u, wx)), inv)),
-                               sse::abs_ps(_mm_mul_ps(_mm_sub_ps(uy, _mm_mul_ps(u, wy)), inv)));
-  const __m128 fv = _mm_add_ps(sse::abs_ps(_mm_mul_ps(_mm_sub_ps(vx, _mm_mul_ps(v, wx)), inv)),
-                               sse::abs_ps(_mm_mul_ps(_mm_sub_ps(vy, _mm_mul_ps(v, wy)), inv)));
-  const __m128 ic = per(inv_cell), d = per(dark), b = per(bright);
-  const __m128 ou = odd_sse(_mm_mul_ps(u, ic), _mm_mul_ps(fu, ic));
-  const __m128 ov = odd_sse(_mm_mul_ps(v, ic), _mm_mul_ps(fv, ic));
-  const __m128 b_share = _mm_add_ps(_mm_mul_ps(ou, _mm_sub_ps(one, ov)),
-                                    _mm_mul_ps(ov, _mm_sub_ps(one, ou)));
-  float r[4];
-  _mm_storeu_ps(r, _mm_add_ps(d, _mm_mul_ps(_mm_sub_ps(b, d), b_share)));
-  for (int l = 0; l < count; ++l) out[l] = r[l];
-}
-
-// shade_run's loop four pixels at a time (same operations, same order: bit-identical); returns
-// the first pixel left for the scalar tail. wy, uy, vy are the row's constant terms.
-int shade_run_sse(const Renderer::QuadForms& f, float inv_cell, float dark, float bright, float wy,
-                  float uy, float vy, int xa, int xb, float* out) {
-  using namespace sse;
-  const __m128 one = _mm_set1_ps(1.0f);
-  const __m128 fwx = _mm_set1_ps(f.wx), fux = _mm_set1_ps(f.ux), fvx = _mm_set1_ps(f.vx);
-  const __m128 fwy = _mm_set1_ps(f.wy), fuy = _mm_set1_ps(f.uy), fvy = _mm_set1_ps(f.vy);
-  const __m128 rw = _mm_set1_ps(wy), ru = _mm_set1_ps(uy), rv = _mm_set1_ps(vy);
-  const __m128 ic = _mm_set1_ps(inv_cell), d = _mm_set1_ps(dark), bd = _mm_set1_ps(bright - dark);
-  const __m128 lane = _mm_setr_ps(0.5f, 1.5f, 2.5f, 3.5f);
-  int x = xa;
-  for (; x + 3 <= xb; x += 4) {
-    const __m128 px = _mm_add_ps(_mm_set1_ps(static_cast<float>(x)), lane);  // exact: x < 2^22
-    const __m128 inv = _mm_div_ps(one, _mm_add_ps(_mm_mul_ps(fwx, px), rw));
-    const __m128 u = _mm_mul_ps(_mm_add_ps(_mm_mul_ps(fux, px), ru), inv);
-    const __m128 v = _mm_mul_ps(_mm_add_ps(_mm_mul_ps(fvx, px), rv), inv);
-    const __m128 fu = _mm_add_ps(abs_ps(_mm_mul_ps(_mm_sub_ps(fux, _mm_mul_ps(u, fwx)), inv)),
-                                 abs_ps(_mm_mul_ps(_mm_sub_ps(fuy, _mm_mul_ps(u, fwy)), inv)));
-    const __m128 fv = _mm_add_ps(abs_ps(_mm_mul_ps(_mm_sub_ps(fvx, _mm_mul_ps(v, fwx)), inv)),
-                                 abs_ps(_mm_mul_ps(_mm_sub_ps(fvy, _mm_mul_ps(v, fwy)), inv)));
-    const __m128 ou = odd_sse(_mm_mul_ps(u, ic), _mm_mul_ps(fu, ic));
-    const __m128 ov = odd_sse(_mm_mul_ps(v, ic), _mm_mul_ps(fv, ic));
-    const __m128 b_share = _mm_add_ps(_mm_mul_ps(ou, _mm_sub_ps(one, ov)),
-                                      _mm_mul_ps(ov, _mm_sub_ps(one, ou)));
-    _mm_storeu_ps(out + x, _mm_add_ps(d, _mm_mul_ps(bd, b_share)));
-  }
-  return x;
-}
-#endif
-
-#if defined(EVRACE_SIM_SSE2)
-// QuadForms::hit at four pixel positions (same operations and order: bit-identical).
-inline __m128 hit_sse(const Renderer::QuadForms& f, __m128 x, __m128 y, __m128 max_id) {
-  auto lin = [&](float a, float b, float c) {
-    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(a), x), _mm_mul_ps(_mm_set1_ps(b), y)),
-                      _mm_set1_ps(c));
-  };
-  const __m128 w = lin(f.wx, f.wy, f.w0), u = lin(f.ux, f.uy, f.u0), v = lin(f.vx, f.vy, f.v0);
-  const __m128 id = lin(f.idx, f.idy, f.id0);
-  const __m128 zero = _mm_setzero_ps();
-  const __m128 in_u = _mm_and_ps(_mm_cmpge_ps(u, zero),
-                                 _mm_cmple_ps(u, _mm_mul_ps(_mm_set1_ps(f.u_len), w)));
-  const __m128 in_v = _mm_and_ps(_mm_cmpge_ps(v, zero),
-                                 _mm_cmple_ps(v, _mm_mul_ps(_mm_set1_ps(f.v_len), w)));
-  const __m128 in_id = _mm_and_ps(_mm_cmpgt_ps(id, zero), _mm_cmple_ps(id, max_id));
-  const __m128 in = _mm_and_ps(_mm_and_ps(in_id, in_u), in_v);
-  return _mm_and_ps(in, id);
-}
-
-// The visibility loop over pixels xa..xb of row py four at a time; returns the first pixel left
-// for the scalar tail.
-int visibility_run_sse(const Renderer::QuadForms& f, float py, float max_id, int xa, int xb,
-                       int16_t q, float* depth, int16_t* ids, int32_t& drawn) {
-  const __m128 y = _mm_set1_ps(py), mid = _mm_set1_ps(max_id), zero = _mm_setzero_ps();
-  const __m128 lane = _mm_setr_ps(0.5f, 1.5f, 2.5f, 3.5f);
-  const __m128i qv = _mm_set1_epi16(q);
-  __m128i count = _mm_setzero_si128();  // per lane: minus the hits (mask lanes are -1)
-  int x = xa;
-  for (; x + 3 <= xb; x += 4) {
-    const __m128 id = hit_sse(f, _mm_add_ps(_mm_set1_ps(static_cast<float>(x)), lane), y, mid);
-    count = _mm_add_epi32(count, _mm_castps_si128(_mm_cmpgt_ps(id, zero)));
-    const __m128 old = _mm_loadu_ps(depth + x);
-    const __m128 nearer = _mm_cmpgt_ps(id, old);
-    if (_mm_movemask_ps(nearer) == 0) continue;
-    _mm_storeu_ps(depth + x, sse::select(nearer, id, old));
-    // Four int16 ids: the 32-bit lane masks packed to 16 bits select q or the old id.
-    const __m128i m16 = _mm_packs_epi32(_mm_castps_si128(nearer), _mm_castps_si128(nearer));
-    const __m128i prev = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(ids + x));
-    const __m128i merged = _mm_or_si128(_mm_and_si128(m16, qv), _mm_andnot_si128(m16, prev));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(ids + x), merged);
-  }
-  int32_t lanes[4];
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(lanes), count);
-  drawn -= lanes[0] + lanes[1] + lanes[2] + lanes[3];
-  return x;
-}
-#endif
-
 // Shades pixels xa..xb of row py, which all see quad f, into out[xa..xb]: shade_plain's arithmetic
 // with the row's constant terms hoisted and odd_fraction's branches as 0/1 masks (GCC 12 does not
-// vectorise it, "control flow in loop", hence shade_run_sse).
+// vectorise it, "control flow in loop", hence kernels::shade_run).
 void shade_run(const Renderer::QuadForms& f, float inv_cell, float dark, float bright, float py,
-               int xa, int xb, float* out, bool simd) {
+               int xa, int xb, float* out, int lanes) {
   // Selects as arithmetic on 0/1 masks: the results equal odd_fraction's.
   auto floor_ = [](float a) {
     const auto t = static_cast<float>(static_cast<int32_t>(a));
@@ -305,12 +170,7 @@ void shade_run(const Renderer::QuadForms& f, float inv_cell, float dark, float b
     return tiny * point + (1.0f - tiny) * (wide * 0.5f + (1.0f - wide) * box);
   };
   const float wy = f.wy * py + f.w0, uy = f.uy * py + f.u0, vy = f.vy * py + f.v0;
-  int x = xa;
-#if defined(EVRACE_SIM_SSE2)
-  if (simd) x = shade_run_sse(f, inv_cell, dark, bright, wy, uy, vy, xa, xb, out);
-#else
-  (void)simd;
-#endif
+  int x = kernels::shade_run(lanes, f, inv_cell, dark, bright, wy, uy, vy, xa, xb, out);
   for (; x <= xb; ++x) {
     const float px = static_cast<float>(x) + 0.5f;
     const float inv = 1.0f / (f.wx * px + wy);
@@ -378,12 +238,8 @@ void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& o
       int16_t* ids = out.quad.data() + row;
       int xa = f.x0, xb = f.x1;
       row_span(f, py, xa, xb);
-      int x = xa;
-#if defined(EVRACE_SIM_SSE2)
-      if (config_.simd) {
-        x = visibility_run_sse(f, py, max_id, xa, xb, static_cast<int16_t>(q), depth, ids, drawn);
-      }
-#endif
+      int x = kernels::visibility_run(lanes_, f, py, max_id, xa, xb, static_cast<int16_t>(q),
+                                      depth, ids, drawn);
       for (; x <= xb; ++x) {
         const float id = f.hit(static_cast<float>(x) + 0.5f, py, max_id);
         drawn += id > 0 ? 1 : 0;
@@ -413,7 +269,7 @@ void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& o
         const QuadShade& sh = shades_[static_cast<size_t>(q)];
         if (sh.plain) {
           shade_run(forms_[static_cast<size_t>(q)], sh.inv_cell, sh.dark, sh.bright, py, x, end - 1,
-                    intensity, config_.simd);
+                    intensity, lanes_);
         } else {
           for (int k = x; k < end; ++k) {
             intensity[k] = shade_at(scene, q, static_cast<float>(k) + 0.5f, py, 1.0f);
@@ -440,27 +296,13 @@ void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& o
   for (int y = 0; y < H; ++y) {
     uint8_t* e = edge_.data() + static_cast<size_t>(y) * static_cast<size_t>(W);
     int x = 0;
-#if defined(EVRACE_SIM_SSE2)
-    // Interior rows 8 pixels at a time from x = 1 (row ends and the first and last rows take the
+    // Interior rows by the lanes from x = 1 (row ends and the first and last rows take the
     // scalar test, which knows the border).
-    if (config_.simd && y > 0 && y + 1 < H) {
-      const int16_t* c = out.quad.data() + static_cast<size_t>(y) * static_cast<size_t>(W);
-      const auto load = [](const int16_t* p) {
-        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
-      };
+    if (lanes_ > 1 && y > 0 && y + 1 < H) {
       e[0] = edge_at(0, y);
-      for (x = 1; x + 8 < W; x += 8) {
-        const __m128i q = load(c + x);
-        const __m128i row = _mm_and_si128(_mm_cmpeq_epi16(q, load(c + x - 1)),
-                                          _mm_cmpeq_epi16(q, load(c + x + 1)));
-        const __m128i col = _mm_and_si128(_mm_cmpeq_epi16(q, load(c + x - W)),
-                                          _mm_cmpeq_epi16(q, load(c + x + W)));
-        const __m128i same = _mm_and_si128(row, col);
-        const __m128i diff = _mm_andnot_si128(same, _mm_set1_epi16(1));  // the bool, as 0 / 1
-        _mm_storel_epi64(reinterpret_cast<__m128i*>(e + x), _mm_packs_epi16(diff, diff));
-      }
+      x = kernels::edge_row(lanes_, out.quad.data() + static_cast<size_t>(y) * static_cast<size_t>(W),
+                            W, e);
     }
-#endif
     for (; x < W; ++x) e[x] = edge_at(x, y);
   }
   const float step = 1.0f / static_cast<float>(n);
@@ -476,9 +318,6 @@ void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& o
       off_y[s] = (static_cast<float>(sy) + (static_cast<float>(sx) + 0.5f) * step) * step;
     }
   }
-#if defined(EVRACE_SIM_SSE2)
-  const __m128 max_id_v = _mm_set1_ps(max_id);
-#endif
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x) {
       const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
@@ -499,32 +338,9 @@ void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& o
         }
       }
       int hits = 0;
-      int k0 = 0;
-#if defined(EVRACE_SIM_SSE2)
-      // Four sub-samples at a time against every candidate (the scalar test, bit-identical).
-      for (; config_.simd && k0 + 4 <= samples; k0 += 4) {
-        const __m128 px =
-            _mm_add_ps(_mm_set1_ps(static_cast<float>(x)), _mm_loadu_ps(off_x.data() + k0));
-        const __m128 py =
-            _mm_add_ps(_mm_set1_ps(static_cast<float>(y)), _mm_loadu_ps(off_y.data() + k0));
-        __m128 best_id = _mm_setzero_ps(), best = _mm_set1_ps(-1.0f);
-        for (int k = 0; k < ncand; ++k) {
-          const __m128 id = hit_sse(forms_[static_cast<size_t>(cand[static_cast<size_t>(k)])], px,
-                                    py, max_id_v);
-          const __m128 nearer = _mm_cmpgt_ps(id, best_id);
-          best_id = sse::select(nearer, id, best_id);
-          best = sse::select(nearer, _mm_set1_ps(static_cast<float>(k)), best);
-        }
-        float lanes[4];
-        _mm_storeu_ps(lanes, best);
-        for (const float b : lanes) {
-          if (b >= 0) {
-            ++cover[static_cast<size_t>(b)];
-            ++hits;
-          }
-        }
-      }
-#endif
+      const int k0 = kernels::cover_samples(lanes_, forms_.data(), cand.data(), ncand, x, y,
+                                            off_x.data(), off_y.data(), samples, max_id,
+                                            cover.data(), hits);
       for (int s = k0; s < samples; ++s) {
         const float px = static_cast<float>(x) + off_x[static_cast<size_t>(s)];
         const float py = static_cast<float>(y) + off_y[static_cast<size_t>(s)];
@@ -553,13 +369,12 @@ void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& o
       for (int k = 0; k < ncand; ++k) {
         const auto kk = static_cast<size_t>(k);
         if (cover[kk] == 0) continue;
-        if (config_.simd && lanes < 4 && shades_[static_cast<size_t>(cand[kk])].plain) {
+        if (lanes_ > 1 && lanes < 4 && shades_[static_cast<size_t>(cand[kk])].plain) {
           lane_k[static_cast<size_t>(lanes++)] = k;
         } else {
           shade[kk] = shade_at(scene, cand[kk], px, py, 1.0f);
         }
       }
-#if defined(EVRACE_SIM_SSE2)
       if (lanes >= 2) {
         std::array<const QuadForms*, 4> lf{};
         std::array<float, 4> ic{}, dk{}, br{}, res{};
@@ -570,13 +385,12 @@ void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& o
           dk[l] = shades_[q].dark;
           br[l] = shades_[q].bright;
         }
-        shade_plain_sse(lf.data(), ic.data(), dk.data(), br.data(), lanes, px, py, res.data());
+        kernels::shade_plain4(lf.data(), ic.data(), dk.data(), br.data(), lanes, px, py, res.data());
         for (size_t l = 0; l < static_cast<size_t>(lanes); ++l) {
           shade[static_cast<size_t>(lane_k[l])] = res[l];
         }
         lanes = 0;
       }
-#endif
       for (int l = 0; l < lanes; ++l) {
         const auto kk = static_cast<size_t>(lane_k[static_cast<size_t>(l)]);
         shade[kk] = shade_at(scene, cand[kk], px, py, 1.0f);

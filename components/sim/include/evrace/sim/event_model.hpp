@@ -54,7 +54,7 @@ struct EventModelConfig {
   double hot_pixel_rate_hz = 50.0;   // [Hz] per hot pixel, 0..1e5
   double max_event_rate_eps = 12e6;  // [events/s] sensor bus limit (DAVIS240: about 12 Mev/s); 0 = none
   double rate_bucket_s = 1e-3;       // [s] burst the bus absorbs at the limit rate
-  bool simd = true;  // SSE2 pixel loop (bit-identical to the scalar one; false = scalar, for tests)
+  int simd_lanes = 0;  // pixel-loop width (simd.hpp): 0 = widest, 1, 4 or 8; bit-identical results
 };
 
 // Throws std::invalid_argument naming the first parameter out of its range.
@@ -100,6 +100,8 @@ class EventModel {
   uint64_t seed_;
   std::vector<float> c_on_, c_off_, leak_, lp_, ref_, lp_next_;
   std::vector<int64_t> last_event_ns_;
+  std::vector<uint32_t> busy_;  // pixels the lanes left to emit_pixel
+  int lanes_ = 1;               // resolved simd_lanes
   struct HotPixel {
     uint32_t index;
     int64_t next_ns;

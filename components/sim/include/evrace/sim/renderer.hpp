@@ -21,7 +21,9 @@ namespace evrace::sim {
 struct RenderConfig {
   int aa_grid = 3;              // sub-samples per side at geometric edges, 1..8 (1 = off)
   double camera_uptilt_rad = 0;  // optical axis tilted up from body x [rad]
-  bool simd = true;  // SSE2 loops (bit-identical to the scalar ones; false = scalar, for tests)
+  // Pixel-loop width (simd.hpp): 0 = the widest this CPU runs, or 1 (scalar), 4 (SSE2), 8 (AVX2);
+  // all give bit-identical frames (tests compare them).
+  int simd_lanes = 0;
 };
 
 struct Frame {
@@ -85,6 +87,7 @@ class Renderer {
   std::vector<float> depth_;
   std::vector<uint8_t> edge_;
   float light_ = 1;
+  int lanes_ = 1;  // resolved simd_lanes
 };
 
 }  // namespace evrace::sim

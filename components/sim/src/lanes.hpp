@@ -1,0 +1,122 @@
+#pragma once
+// N-lane float helpers for the simulator's per-pixel loops, written once with GCC/Clang vector
+// extensions. A kernel is a template over the lane count N, always inlined into its caller, so the
+// same source becomes SSE2 code (N = 4) in a plain function and AVX2 code (N = 8) inside a
+// function marked target("avx2") (run-time dispatch, simd.hpp). Each helper performs exactly the
+// scalar code's operations in the same order, and no FMA is enabled, so every width gives results
+// bit-identical to the scalar loops kept for the tails (tests/sim/test_simd_paths.cpp).
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__aarch64__))
+#define EVRACE_SIM_LANES 1
+
+#include <bit>
+#include <cstdint>
+#include <cstring>
+
+// Passing 32-byte vectors between functions compiled for different ISAs would change the ABI;
+// these helpers and the kernels built on them are always inlined, so no such call exists (the
+// kernel files include this header and so inherit the pragma).
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#define EVRACE_LANES_INLINE [[gnu::always_inline]] inline
+
+namespace evrace::sim::lanes {
+
+template <int N>
+struct V {
+  typedef float F __attribute__((vector_size(4 * N)));    // floats
+  typedef int32_t I __attribute__((vector_size(4 * N)));  // lane masks (all ones / zeros), ints
+  typedef int16_t S __attribute__((vector_size(2 * N)));  // int16 per lane (quad ids)
+  typedef int16_t S2 __attribute__((vector_size(4 * N)));  // 2N int16 (a full register)
+  typedef uint8_t B2 __attribute__((vector_size(2 * N)));  // 2N bytes
+};
+
+template <class T, class E>
+EVRACE_LANES_INLINE T splat(E value) {
+  T r;
+  for (int k = 0; k < static_cast<int>(sizeof(T) / sizeof(E)); ++k) r[k] = value;
+  return r;
+}
+
+template <class T, class E>
+EVRACE_LANES_INLINE T load(const E* p) {
+  T r;
+  std::memcpy(&r, p, sizeof r);
+  return r;
+}
+
+template <class T, class E>
+EVRACE_LANES_INLINE void store(E* p, const T& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+// base + 0.5, base + 1.5, ... (pixel centres of lanes; exact for base < 2^22).
+template <class F>
+EVRACE_LANES_INLINE F centres(float base) {
+  F r;
+  for (int k = 0; k < static_cast<int>(sizeof(F) / 4); ++k) r[k] = base + (static_cast<float>(k) + 0.5f);
+  return r;
+}
+
+// floor(a) as the scalar "truncate, then subtract 1 where the truncation is above" (|a| < 2^31).
+template <class F>
+EVRACE_LANES_INLINE F floor(F a) {
+  using I = decltype(a < a);
+  const F t = __builtin_convertvector(__builtin_convertvector(a, I), F);
+  return t > a ? t - 1.0f : t;
+}
+
+// 1.0f where the mask is set, else 0.0f (the scalar static_cast<float>(bool)).
+template <class F, class I>
+EVRACE_LANES_INLINE F ones(I mask) {
+  return mask ? splat<F>(1.0f) : splat<F>(0.0f);
+}
+
+// std::max / std::min with std's operand order.
+template <class F>
+EVRACE_LANES_INLINE F std_max(F a, F b) {
+  return a < b ? b : a;
+}
+template <class F>
+EVRACE_LANES_INLINE F std_min(F a, F b) {
+  return b < a ? b : a;
+}
+
+template <class F>
+EVRACE_LANES_INLINE F abs(F a) {
+  using I = decltype(a < a);
+  return std::bit_cast<F>(std::bit_cast<I>(a) & 0x7fffffff);
+}
+
+template <class I>
+EVRACE_LANES_INLINE bool any(I mask) {
+  int32_t acc = 0;
+  for (int k = 0; k < static_cast<int>(sizeof(I) / 4); ++k) acc |= mask[k];
+  return acc != 0;
+}
+
+template <class F>
+EVRACE_LANES_INLINE float max_lane(F a) {
+  float m = a[0];
+  for (int k = 1; k < static_cast<int>(sizeof(F) / 4); ++k) m = m < a[k] ? a[k] : m;
+  return m;
+}
+
+// ln(x), the scalar fast_ln of event_model.cpp lane by lane (x > 0).
+template <class F>
+EVRACE_LANES_INLINE F fast_ln(F x) {
+  using I = decltype(x < x);
+  const I bits = std::bit_cast<I>(x);
+  I e = ((bits >> 23) & 0xff) - 127;
+  F m = std::bit_cast<F>((bits & 0x007fffff) | 0x3f800000);
+  const I big = m > 1.41421356f;
+  m = big ? m * 0.5f : m;
+  e = e - big;  // all-ones lane = -1: ++e
+  const F s = (m - 1.0f) / (m + 1.0f);
+  const F s2 = s * s;
+  const F series = s * (2.0f + s2 * (2.0f / 3.0f + s2 * (0.4f + s2 * (2.0f / 7.0f))));
+  return __builtin_convertvector(e, F) * 0.693147181f + series;
+}
+
+}  // namespace evrace::sim::lanes
+
+#endif
