@@ -22,6 +22,24 @@ Scene one_gate_scene(double level = 1.0) {
   return make_scene(Room{}, lights, {g});
 }
 
+TEST(Renderer, GivenPosesWhenVisibilityOnlyThenIdsDepthsAndGateCountsEqualTheFullRender) {
+  Renderer r(square_camera(), RenderConfig{});
+  const Scene s = one_gate_scene();
+  for (const Pose& pose : {pose_from_ypr({2, 5, 2}, 0, 0, 0), pose_from_ypr({4.5, 4.6, 1.8}, 0.3, 0.1, 0.2),
+                           pose_from_ypr({2, 3, 1.2}, 0.4, 0.1, -0.05)}) {
+    Frame full, vis;
+    r.render(s, pose, 0, full);
+    r.render_visibility(s, pose, 0, vis);
+    EXPECT_EQ(vis.quad, full.quad);
+    EXPECT_EQ(vis.inverse_depth, full.inverse_depth);
+    EXPECT_EQ(vis.max_inverse_depth, full.max_inverse_depth);
+    ASSERT_EQ(full.gate_visible.size(), 1u);
+    EXPECT_GT(full.gate_visible[0], 0);
+    EXPECT_EQ(vis.gate_drawn, full.gate_drawn);
+    EXPECT_EQ(vis.gate_visible, full.gate_visible);
+  }
+}
+
 TEST(Renderer, GivenCameraInsideTheRoomWhenRenderedThenEveryPixelSeesASurface) {
   Renderer r(square_camera(), RenderConfig{});
   Frame f;

@@ -43,6 +43,32 @@ TEST(Simulator, GivenSpinWhenRunThenOrderedEventsAndBoxesAtTheLabelRate) {
   EXPECT_LE(sim.stats().samples, 1 + 2000 * 0.2 + 21);
 }
 
+TEST(Simulator, GivenTicksBetweenSamplesThenBoxesEqualLabelsOfFullRendersAtTheTicks) {
+  // The random path's samples rarely land on a 10 ms tick: most ticks take a visibility-only
+  // render, and must give the boxes a full render at the tick gives.
+  SimConfig c;
+  c.seed = 5;
+  Simulator sim(c);
+  std::vector<events::Event> ev;
+  std::vector<events::Box> boxes;
+  sim.run_until(300'000'000, ev, boxes);
+  EXPECT_EQ(sim.stats().labels, 31u);
+  EXPECT_GE(sim.stats().label_renders, 20u);
+  Renderer full(build_camera(c.camera), c.render);
+  const auto path = build_trajectory(c.trajectory, sim.scene(), c.seed);
+  std::vector<events::Box> expected;
+  for (int k = 0; k <= 30; ++k) {
+    const double t_s = 0.01 * k;
+    Frame f;
+    full.render(sim.scene(), path->pose_at(t_s), t_s, f);
+    const auto b = label_gates(sim.scene(), sim.camera(), camera_pose(path->pose_at(t_s), 0), &f,
+                               static_cast<uint64_t>(k) * 10'000, c.labels);
+    expected.insert(expected.end(), b.begin(), b.end());
+  }
+  ASSERT_GT(expected.size(), 10u);
+  EXPECT_TRUE(boxes == expected);
+}
+
 TEST(Simulator, GivenSameSeedWhenRunTwiceThenIdenticalEventsAndBoxes) {
   auto run = [](uint64_t seed) {
     SimConfig c = spin_config();

@@ -202,6 +202,20 @@ float Renderer::shade_at(const Scene& scene, int q, float x, float y, float scal
 }
 
 void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& out) {
+  draw(scene, pose, t_s, out, true);
+}
+
+void Renderer::render_visibility(const Scene& scene, const Pose& pose, double t_s, Frame& out) {
+  draw(scene, pose, t_s, out, false);
+  // The shading pass counts these on the way; here they come from the id buffer alone.
+  for (const int16_t q : out.quad) {
+    if (q < 0) continue;
+    const int gate = scene.quads[static_cast<size_t>(q)].gate;
+    if (gate >= 0) ++out.gate_visible[static_cast<size_t>(gate)];
+  }
+}
+
+void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out, bool shaded) {
   if (scene.quads.size() > 32000) {
     throw std::invalid_argument(fmt::format("scene has {} quads (at most 32000)", scene.quads.size()));
   }
@@ -252,9 +266,11 @@ void Renderer::render(const Scene& scene, const Pose& pose, double t_s, Frame& o
     if (gate >= 0) out.gate_drawn[static_cast<size_t>(gate)] += drawn;
   }
 
-  // 2. Shading once per pixel; gate visibility counts; nearest depth (for adaptive sampling).
   out.max_inverse_depth = *std::max_element(depth_.begin(), depth_.end());
   out.inverse_depth.assign(depth_.begin(), depth_.end());
+  if (!shaded) return;
+
+  // 2. Shading once per pixel; gate visibility counts.
   // Runs of pixels that see the same quad are shaded together.
   for (int y = 0; y < H; ++y) {
     const float py = static_cast<float>(y) + 0.5f;

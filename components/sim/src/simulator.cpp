@@ -123,8 +123,19 @@ void Simulator::render_at(int64_t t_ns) {
 
 void Simulator::label_at(int64_t t_ns, std::vector<events::Box>& boxes) {
   const double t_s = static_cast<double>(t_ns) * 1e-9;
-  const CameraPose cam = camera_pose(trajectory_->pose_at(t_s), render_config(config_).camera_uptilt_rad);
-  const auto b = label_gates(scene_, camera_, cam, &frame_, static_cast<uint64_t>(t_ns / 1000),
+  const Pose pose = trajectory_->pose_at(t_s);
+  // A tick on a sample uses its render; any other tick a visibility pass of its own (the gate
+  // counts the labels need are the same either way).
+  const Frame* frame = &frame_;
+  if (t_ns != model_.time_ns()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    renderer_.render_visibility(scene_, pose, t_s, label_frame_);
+    stats_.render_s += seconds_since(t0);
+    ++stats_.label_renders;
+    frame = &label_frame_;
+  }
+  const CameraPose cam = camera_pose(pose, render_config(config_).camera_uptilt_rad);
+  const auto b = label_gates(scene_, camera_, cam, frame, static_cast<uint64_t>(t_ns / 1000),
                              config_.labels);
   boxes.insert(boxes.end(), b.begin(), b.end());
   stats_.boxes += b.size();
@@ -173,12 +184,13 @@ void Simulator::run_until(int64_t t_end_ns, std::vector<events::Event>& events,
   const double target_change = config_.sampling.change_fraction *
                                std::min(config_.events.threshold_on, config_.events.threshold_off);
   while (true) {
-    if (next_label_ns_ == model_.time_ns() && next_label_ns_ <= t_end_ns) {
-      label_at(next_label_ns_, boxes);  // frame_ is the render of this very time
+    // The ticks up to this sample (they do not shape the sampling: labels need no events).
+    while (next_label_ns_ <= model_.time_ns() && next_label_ns_ <= t_end_ns) {
+      label_at(next_label_ns_, boxes);
       next_label_ns_ += label_period_ns;
     }
     if (model_.time_ns() >= t_end_ns) break;
-    const int64_t t = std::min({model_.time_ns() + dt_ns_, next_label_ns_, t_end_ns});
+    const int64_t t = std::min(model_.time_ns() + dt_ns_, t_end_ns);
     render_at(t);
     const auto t0 = std::chrono::steady_clock::now();
     const int64_t step_ns = t - model_.time_ns();

@@ -42,6 +42,10 @@ class Renderer {
   Renderer(const PinholeCamera& camera, const RenderConfig& config);
   // Renders `scene` seen from body pose `pose` at time t_s (for the lights) into `out`.
   void render(const Scene& scene, const Pose& pose, double t_s, Frame& out);
+  // Only step 1 (and the nearest depth): `out` gets the quad ids, depths and both gate counts
+  // (equal to render()'s), and an all-zero intensity. Labels need no more (about a tenth of a
+  // render).
+  void render_visibility(const Scene& scene, const Pose& pose, double t_s, Frame& out);
   const PinholeCamera& camera() const { return camera_; }
 
   // Per-quad linear forms in pixel coordinates (x, y) of a pixel position (not index):
@@ -69,6 +73,7 @@ class Renderer {
   };
 
  private:
+  void draw(const Scene& scene, const Pose& pose, double t_s, Frame& out, bool shaded);
   void setup_quads(const Scene& scene, const CameraPose& cam);
   float shade_at(const Scene& scene, int q, float x, float y, float footprint_scale) const;
 

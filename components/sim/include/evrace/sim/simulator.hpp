@@ -10,8 +10,9 @@
 // flow_px_per_sample = 0 selects the older bound: no pixel's filtered log intensity should change
 // by more than change_fraction of the smaller threshold, from the last step's largest change
 // (it sits at max_rate_hz whenever any edge moves). Either way bounded by
-// [1 / max_rate_hz, 1 / min_rate_hz]; samples always land on the label ticks, where the labels
-// are computed from that very render (occlusion buffer included).
+// [1 / max_rate_hz, 1 / min_rate_hz]. Label ticks do not add samples: a tick between samples gets
+// a visibility-only render of its own (Renderer::render_visibility, occlusion buffer included),
+// a tick on a sample uses that sample's render.
 
 #include <cstdint>
 #include <filesystem>
@@ -90,8 +91,9 @@ std::unique_ptr<Trajectory> build_trajectory(const TrajectoryConfig& config, con
 PinholeCamera build_camera(const CameraConfig& config);
 
 struct SimulatorStats {
-  uint64_t samples = 0;
-  uint64_t labels = 0;       // label ticks
+  uint64_t samples = 0;        // full renders, each an event-model step (and the first one)
+  uint64_t labels = 0;         // label ticks
+  uint64_t label_renders = 0;  // visibility-only renders for ticks between samples
   uint64_t boxes = 0;
   double render_s = 0;       // wall time spent rendering
   double events_s = 0;       // wall time in the event model
@@ -130,6 +132,7 @@ class Simulator {
   Renderer renderer_;
   EventModel model_;
   Frame frame_;
+  Frame label_frame_;  // visibility of a label tick between samples
   int64_t next_label_ns_ = 0;
   int64_t dt_ns_ = 0;
   SimulatorStats stats_;
