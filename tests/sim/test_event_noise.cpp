@@ -82,6 +82,14 @@ TEST(EventNoise, GivenBusLimitThenEventsBeyondTheRateAreDroppedAndCounted) {
   EXPECT_EQ(out.size() + m.stats().dropped_rate, 10 * kN);
 }
 
+// The event model's output order: time, then row, column and polarity.
+bool by_time_row_column_polarity(const events::Event& a, const events::Event& b) {
+  if (a.t_ns != b.t_ns) return a.t_ns < b.t_ns;
+  if (a.y != b.y) return a.y < b.y;
+  if (a.x != b.x) return a.x < b.x;
+  return a.p < b.p;
+}
+
 TEST(EventNoise, GivenEverySourceOfNoiseThenOutputIsTimeOrderedAndSeedDeterministic) {
   EventModelConfig c;  // defaults: mismatch, refractory, low-pass, leak, shot, hot pixels
   c.shot_noise_rate_hz = 2;
@@ -104,9 +112,25 @@ TEST(EventNoise, GivenEverySourceOfNoiseThenOutputIsTimeOrderedAndSeedDeterminis
   ASSERT_GT(a.size(), 1000u);
   EXPECT_TRUE(a == b);
   EXPECT_FALSE(a == other);
-  EXPECT_TRUE(std::is_sorted(a.begin(), a.end(), [](const events::Event& x, const events::Event& y) {
-    return x.t_ns < y.t_ns;
-  }));
+  EXPECT_TRUE(std::is_sorted(a.begin(), a.end(), by_time_row_column_polarity));
+}
+
+TEST(EventNoise, GivenAStepOverASecondThenItsEventsAreStillFullyOrdered) {
+  // Steps up to 2^30 ns sort packed keys; longer ones take the field-by-field comparison.
+  EventModelConfig c;
+  c.shot_noise_rate_hz = 5;
+  c.hot_pixel_fraction = 0.05;
+  EventModel m(kW, kH, c, 3);
+  auto image = uniform_image(kN, 80);
+  m.reset(image.data(), 0);
+  std::vector<events::Event> out;
+  m.step(image.data(), 500'000'000, out);    // packed keys
+  const size_t first = out.size();
+  m.step(image.data(), 2'500'000'000, out);  // 2 s: the comparison
+  ASSERT_GT(first, 100u);
+  ASSERT_GT(out.size() - first, 100u);
+  EXPECT_TRUE(std::is_sorted(out.begin(), out.end(), by_time_row_column_polarity));
+  EXPECT_GT(out.back().t_ns, 1'600'000'000);
 }
 
 }  // namespace

@@ -220,6 +220,41 @@ void EventModel::add_noise(const float* intensity, double dt, int64_t t0_ns,
   }
 }
 
+void EventModel::sort_step_events(std::vector<events::Event>& ev, size_t first, int64_t t0_ns) {
+  // By (t, y, x, p). An event fits one 64-bit key (time since the step's start: 30 bits, y and x:
+  // 14 bits each, p: 1), and integer keys sort about 3x faster than the four-field comparison;
+  // the events are rebuilt from the sorted keys.
+  const auto begin = ev.begin() + static_cast<long>(first);
+  keys_.clear();
+  bool packable = true;
+  for (auto it = begin; it != ev.end(); ++it) {
+    const int64_t dt = it->t_ns - t0_ns;
+    if (dt < 0 || dt >= (int64_t{1} << 30)) {
+      packable = false;
+      break;
+    }
+    keys_.push_back(static_cast<uint64_t>(dt) << 29 | uint64_t{it->y} << 15 | uint64_t{it->x} << 1 |
+                    uint64_t{it->p});
+  }
+  if (!packable) {  // a step over 1.07 s: the plain comparison
+    std::sort(begin, ev.end(), [](const events::Event& a, const events::Event& b) {
+      if (a.t_ns != b.t_ns) return a.t_ns < b.t_ns;
+      if (a.y != b.y) return a.y < b.y;
+      if (a.x != b.x) return a.x < b.x;
+      return a.p < b.p;
+    });
+    return;
+  }
+  std::sort(keys_.begin(), keys_.end());
+  auto it = begin;
+  for (const uint64_t k : keys_) {
+    *it++ = events::Event{t0_ns + static_cast<int64_t>(k >> 29),
+                          static_cast<uint16_t>((k >> 1) & 0x3fff),    // x
+                          static_cast<uint16_t>((k >> 15) & 0x3fff),   // y
+                          static_cast<uint8_t>(k & 1)};
+  }
+}
+
 void EventModel::limit_rate(std::vector<events::Event>& ev, size_t first) {
   const double rate = config_.max_event_rate_eps;
   if (rate <= 0) return;
@@ -294,13 +329,7 @@ void EventModel::step(const float* intensity, int64_t t_ns, std::vector<events::
   }
   lp_.swap(lp_next_);
   add_noise(intensity, dt, t0_ns, out);
-  std::sort(out.begin() + static_cast<long>(first), out.end(),
-            [](const events::Event& a, const events::Event& b) {
-              if (a.t_ns != b.t_ns) return a.t_ns < b.t_ns;
-              if (a.y != b.y) return a.y < b.y;
-              if (a.x != b.x) return a.x < b.x;
-              return a.p < b.p;
-            });
+  sort_step_events(out, first, t0_ns);
   limit_rate(out, first);
   last_max_change_ = max_change;
   t_ns_ = t_ns;

@@ -94,12 +94,14 @@ class EventModel {
   void add_noise(const float* intensity, double dt_s, int64_t t0_ns,
                  std::vector<events::Event>& out);
   void limit_rate(std::vector<events::Event>& events, size_t first);
+  void sort_step_events(std::vector<events::Event>& events, size_t first, int64_t t0_ns);
 
   uint32_t width_, height_;
   EventModelConfig config_;
   uint64_t seed_;
   std::vector<float> c_on_, c_off_, leak_, lp_, ref_, lp_next_;
   std::vector<int64_t> last_event_ns_;
+  std::vector<uint64_t> keys_;  // packed events of one step, for the sort
   std::vector<uint32_t> busy_;  // pixels the lanes left to emit_pixel
   int lanes_ = 1;               // resolved simd_lanes
   struct HotPixel {
