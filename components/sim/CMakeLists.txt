@@ -20,8 +20,9 @@ target_link_libraries(evrace_sim PUBLIC evrace_events Eigen3::Eigen fmt::fmt
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 evrace_warnings(evrace_sim)
 # The per-pixel loops (renderer, event model) are written to vectorise; -O2 of RelWithDebInfo
-# does not vectorise them with GCC 12.
-target_compile_options(evrace_sim PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
+# does not vectorise them with GCC 12. No FMA contraction, so that an x86-64-v3 build (whose ISA
+# has FMA) rounds like the baseline one and every loop width gives the same frames and events.
+target_compile_options(evrace_sim PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -ffp-contract=off)
 
 add_library(evrace_sim_params STATIC src/sim_params.cpp)
 target_link_libraries(evrace_sim_params PUBLIC evrace_sim evrace_core)

@@ -3,8 +3,8 @@
 // extensions. A kernel is a template over the lane count N, always inlined into its caller, so the
 // same source becomes SSE2 code (N = 4) in a plain function and AVX2 code (N = 8) inside a
 // function marked target("avx2") (run-time dispatch, simd.hpp). Each helper performs exactly the
-// scalar code's operations in the same order, and no FMA is enabled, so every width gives results
-// bit-identical to the scalar loops kept for the tails (tests/sim/test_simd_paths.cpp).
+// scalar code's operations in the same order, and -ffp-contract=off keeps FMA out, so every width
+// gives results bit-identical to the scalar loops (tests/sim/test_simd_paths.cpp).
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__aarch64__))
 #define EVRACE_SIM_LANES 1
 
@@ -16,6 +16,8 @@
 // these helpers and the kernels built on them are always inlined, so no such call exists (the
 // kernel files include this header and so inherit the pragma).
 #pragma GCC diagnostic ignored "-Wpsabi"
+// Not 16 lanes: GCC 12 lowers these generic compares and selects at 512 bits (AVX-512 mask
+// registers) lane by lane; measured 2x slower than 8 lanes on this project's Zen 5 machine.
 
 #define EVRACE_LANES_INLINE [[gnu::always_inline]] inline
 

@@ -1,9 +1,9 @@
 #pragma once
 // The renderer's per-pixel loops at 4 (SSE2) or 8 (AVX2) lanes, chosen by `lanes` (simd.hpp).
-// Each performs the scalar loop's operations in the same order, so frames are bit-identical at
-// every width; each returns the first pixel (or sub-sample) it left for the caller's scalar
-// tail (the kernels finish their tails as one more, partly used vector), and lanes = 1 does
-// nothing (returns the start).
+// Each performs the scalar loop's operations in the same order (and evrace_sim is built with
+// -ffp-contract=off: no FMA), so frames are bit-identical at every width; each returns the first
+// pixel (or sub-sample) it left for the caller's scalar tail (the kernels finish their tails as
+// one more, partly used vector), and lanes = 1 does nothing (returns the start).
 
 #include <cstdint>
 

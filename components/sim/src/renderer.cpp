@@ -340,7 +340,9 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
       if (!edge_[i]) continue;
       std::array<int, 9> cand{};
       std::array<int, 9> cover{};
+      // The pixel's own quad first (it wins exact depth ties), then its neighbours' quads.
       int ncand = 0;
+      if (out.quad[i] >= 0) cand[static_cast<size_t>(ncand++)] = out.quad[i];
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const int xx = x + dx, yy = y + dy;
@@ -376,6 +378,9 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
         }
       }
       if (hits == 0) continue;
+      // Every sub-sample on the pixel's own quad (the edge passes by, about half the edge
+      // pixels): the centre shade of step 2 stands.
+      if (out.quad[i] >= 0 && cover[0] == samples) continue;
       const float px = static_cast<float>(x) + 0.5f, py = static_cast<float>(y) + 0.5f;
       // The covering quads' shades at the pixel centre (plain checkers up to 4 at once), then
       // the blend in candidate order.
