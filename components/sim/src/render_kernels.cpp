@@ -185,6 +185,36 @@ EVRACE_LANES_INLINE int cover_samples_n(const QuadForms* forms, const int* cand,
   return samples;
 }
 
+template <int N>
+EVRACE_LANES_INLINE float max_value_n(const float* p, size_t n) {
+  using F = typename V<N>::F;
+  F m = splat<F>(0.0f);
+  size_t i = 0;
+  if (n >= static_cast<size_t>(N)) {
+    m = load<F>(p);
+    for (; i + N <= n; i += N) {
+      const F v = load<F>(p + i);
+      m = m < v ? v : m;
+    }
+  }
+  float r = i > 0 ? max_lane(m) : p[0];
+  for (; i < n; ++i) r = r < p[i] ? p[i] : r;
+  return r;
+}
+
+template <int N>
+EVRACE_LANES_INLINE int run_end_n(const int16_t* ids, int x, int width) {
+  using Q = typename V<N>::S2;  // 2N ids
+  using I = typename V<N>::I;
+  constexpr int M = 2 * N;
+  const Q q = splat<Q>(ids[x - 1]);
+  while (x + M <= width) {
+    if (any(std::bit_cast<I>(load<Q>(ids + x) != q))) break;
+    x += M;
+  }
+  return x;
+}
+
 #if defined(__x86_64__)
 #define EVRACE_AVX2 __attribute__((target("avx2")))
 EVRACE_AVX2 int shade_run_8(const QuadForms& f, float inv_cell, float dark, float bright, float wy,
@@ -203,6 +233,8 @@ EVRACE_AVX2 int cover_samples_8(const QuadForms* forms, const int* cand, int nca
                                 int* cover, int& hits) {
   return cover_samples_n<8>(forms, cand, ncand, x, y, off_x, off_y, samples, max_id, cover, hits);
 }
+EVRACE_AVX2 float max_value_8(const float* p, size_t n) { return max_value_n<8>(p, n); }
+EVRACE_AVX2 int run_end_8(const int16_t* ids, int x, int width) { return run_end_n<8>(ids, x, width); }
 #undef EVRACE_AVX2
 #endif
 
@@ -248,6 +280,25 @@ int cover_samples(int lanes, const QuadForms* forms, const int* cand, int ncand,
   return 0;
 }
 
+float max_value(int lanes, const float* p, size_t n) {
+  if (n == 0) return 0.0f;
+#if defined(__x86_64__)
+  if (lanes == 8) return max_value_8(p, n);
+#endif
+  if (lanes == 4) return max_value_n<4>(p, n);
+  float r = p[0];
+  for (size_t i = 1; i < n; ++i) r = r < p[i] ? p[i] : r;
+  return r;
+}
+
+int run_end(int lanes, const int16_t* ids, int x, int width) {
+#if defined(__x86_64__)
+  if (lanes == 8) return run_end_8(ids, x, width);
+#endif
+  if (lanes == 4) return run_end_n<4>(ids, x, width);
+  return x;
+}
+
 void shade_plain4(const QuadForms* const* f, const float* inv_cell, const float* dark,
                   const float* bright, int count, float x, float y, float* out) {
   using F = V<4>::F;
@@ -288,6 +339,12 @@ int visibility_run(int, const QuadForms&, float, float, int xa, int, int16_t, fl
   return xa;
 }
 int edge_row(int, const int16_t*, int, uint8_t*) { return 1; }
+float max_value(int, const float* p, size_t n) {
+  float r = n > 0 ? p[0] : 0.0f;
+  for (size_t i = 1; i < n; ++i) r = r < p[i] ? p[i] : r;
+  return r;
+}
+int run_end(int, const int16_t*, int x, int) { return x; }
 int cover_samples(int, const QuadForms*, const int*, int, int, int, const float*, const float*,
                   int, float, int*, int&) {
   return 0;

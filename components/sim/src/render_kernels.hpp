@@ -5,6 +5,7 @@
 // pixel (or sub-sample) it left for the caller's scalar tail (the kernels finish their tails as
 // one more, partly used vector), and lanes = 1 does nothing (returns the start).
 
+#include <cstddef>
 #include <cstdint>
 
 #include "evrace/sim/renderer.hpp"
@@ -31,6 +32,13 @@ int edge_row(int lanes, const int16_t* ids, int width, uint8_t* edge);
 int cover_samples(int lanes, const QuadForms* forms, const int* cand, int ncand, int x, int y,
                   const float* off_x, const float* off_y, int samples, float max_id, int* cover,
                   int& hits);
+
+// Largest of p[0..n) (values not NaN; the order of comparisons does not change the result).
+float max_value(int lanes, const float* p, size_t n);
+
+// From x, skips whole vectors of ids equal to ids[x - 1] (the run being scanned): returns x or a
+// later index from which the caller's scalar scan finishes the run.
+int run_end(int lanes, const int16_t* ids, int x, int width);
 
 // The scalar checker shade at one pixel position for `count` (1..4) quads at once.
 void shade_plain4(const QuadForms* const* f, const float* inv_cell, const float* dark,

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -266,7 +267,7 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
     if (gate >= 0) out.gate_drawn[static_cast<size_t>(gate)] += drawn;
   }
 
-  out.max_inverse_depth = *std::max_element(depth_.begin(), depth_.end());
+  out.max_inverse_depth = kernels::max_value(lanes_, depth_.data(), depth_.size());
   out.inverse_depth.assign(depth_.begin(), depth_.end());
   if (!shaded) return;
 
@@ -280,6 +281,7 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
     for (int x = 0; x < W;) {
       const int q = ids[x];
       int end = x + 1;
+      end = kernels::run_end(lanes_, ids, end, W);
       while (end < W && ids[end] == q) ++end;
       if (q >= 0) {
         const QuadShade& sh = shades_[static_cast<size_t>(q)];
@@ -335,9 +337,13 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
     }
   }
   for (int y = 0; y < H; ++y) {
+    const uint8_t* row_edges = edge_.data() + static_cast<size_t>(y) * static_cast<size_t>(W);
     for (int x = 0; x < W; ++x) {
+      // The next edge pixel of the row (memchr scans many bytes at a time).
+      const void* next = std::memchr(row_edges + x, 1, static_cast<size_t>(W - x));
+      if (next == nullptr) break;
+      x = static_cast<int>(static_cast<const uint8_t*>(next) - row_edges);
       const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
-      if (!edge_[i]) continue;
       std::array<int, 9> cand{};
       std::array<int, 9> cover{};
       // The pixel's own quad first (it wins exact depth ties), then its neighbours' quads.
