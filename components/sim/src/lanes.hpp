@@ -30,6 +30,7 @@ struct V {
   typedef int16_t S __attribute__((vector_size(2 * N)));  // int16 per lane (quad ids)
   typedef int16_t S2 __attribute__((vector_size(4 * N)));  // 2N int16 (a full register)
   typedef uint8_t B2 __attribute__((vector_size(2 * N)));  // 2N bytes
+  typedef int8_t B __attribute__((vector_size(N)));       // one byte per lane
 };
 
 template <class T, class E>

@@ -1,5 +1,8 @@
 #include "render_kernels.hpp"
 
+#include <bit>
+#include <type_traits>
+
 #include "lanes.hpp"
 
 namespace evrace::sim::kernels {
@@ -158,28 +161,32 @@ EVRACE_LANES_INLINE int cover_samples_n(const QuadForms* forms, const int* cand,
                                         int y, const float* off_x, const float* off_y, int samples,
                                         float max_id, int* cover, int& hits) {
   using F = typename V<N>::F;
+  using I = typename V<N>::I;
+  using B = typename V<N>::B;  // N = 4 or 8 bytes
+  using Bits = std::conditional_t<N == 8, uint64_t, uint32_t>;
   for (int k0 = 0; k0 < samples; k0 += N) {
-    // The last group through padded copies of the offsets (its lanes past `samples` are dropped).
-    float ox[N] = {}, oy[N] = {};
-    const int n = samples - k0 < N ? samples - k0 : N;
-    for (int k = 0; k < n; ++k) {
-      ox[k] = off_x[k0 + k];
-      oy[k] = off_y[k0 + k];
-    }
-    const F px = static_cast<float>(x) + load<F>(ox);
-    const F py = static_cast<float>(y) + load<F>(oy);
-    F best_id = splat<F>(0.0f), best = splat<F>(-1.0f);
+    // The offsets are padded to 64 values: the last group's lanes past `samples` read padding
+    // and are marked -1 below.
+    const F px = static_cast<float>(x) + load<F>(off_x + k0);
+    const F py = static_cast<float>(y) + load<F>(off_y + k0);
+    F best_id = splat<F>(0.0f);
+    I best = splat<I>(-1);
     for (int k = 0; k < ncand; ++k) {
       const F id = hit(forms[cand[k]], px, py, max_id);
-      const auto nearer = id > best_id;
+      const I nearer = id > best_id;
       best_id = nearer ? id : best_id;
-      best = nearer ? splat<F>(static_cast<float>(k)) : best;
+      best = nearer ? splat<I>(k) : best;
     }
-    for (int l = 0; l < n; ++l) {
-      if (best[l] >= 0) {
-        ++cover[static_cast<int>(best[l])];
-        ++hits;
-      }
+    I lane;
+    for (int l = 0; l < N; ++l) lane[l] = k0 + l;
+    best = lane < samples ? best : splat<I>(-1);
+    // Per candidate, the lanes it won: a byte compare and a population count (0xff per lane).
+    const Bits bytes = std::bit_cast<Bits>(__builtin_convertvector(best, B));
+    for (int k = 0; k < ncand; ++k) {
+      const Bits won = std::bit_cast<Bits>(std::bit_cast<B>(bytes) == splat<B>(static_cast<int8_t>(k)));
+      const int c = std::popcount(won) / 8;
+      cover[k] += c;
+      hits += c;
     }
   }
   return samples;
@@ -216,7 +223,8 @@ EVRACE_LANES_INLINE int run_end_n(const int16_t* ids, int x, int width) {
 }
 
 #if defined(__x86_64__)
-#define EVRACE_AVX2 __attribute__((target("avx2")))
+// POPCNT comes with every AVX2 CPU (and is checked with it, simd.cpp).
+#define EVRACE_AVX2 __attribute__((target("avx2,popcnt")))
 EVRACE_AVX2 int shade_run_8(const QuadForms& f, float inv_cell, float dark, float bright, float wy,
                             float uy, float vy, int xa, int xb, float* out) {
   return shade_run_n<8>(f, inv_cell, dark, bright, wy, uy, vy, xa, xb, out);

@@ -27,8 +27,9 @@ int visibility_run(int lanes, const QuadForms& f, float py, float max_id, int xa
 // Edge flags (a 4-neighbour sees another quad) of an interior row from x = 1; `ids` is the row.
 int edge_row(int lanes, const int16_t* ids, int width, uint8_t* edge);
 
-// Sub-samples 0.. of pixel (x, y) at offsets (off_x, off_y): the nearest candidate quad of each
-// counts in cover[k]; hits counts sub-samples that see any.
+// Sub-samples 0..samples-1 of pixel (x, y) at offsets (off_x, off_y), each array padded to 64
+// values: the nearest candidate quad of each counts in cover[k]; hits counts sub-samples that see
+// any.
 int cover_samples(int lanes, const QuadForms* forms, const int* cand, int ncand, int x, int y,
                   const float* off_x, const float* off_y, int samples, float max_id, int* cover,
                   int& hits);

@@ -11,7 +11,8 @@ namespace evrace::sim {
 int widest_simd_lanes() {
 #if defined(EVRACE_SIM_LANES) && defined(__x86_64__)
   // libgcc's check includes the OS's support for the AVX register state (XGETBV).
-  static const int lanes = __builtin_cpu_supports("avx2") ? 8 : 4;
+  static const int lanes =
+      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt") ? 8 : 4;
   return lanes;
 #elif defined(EVRACE_SIM_LANES)
   return 4;
