@@ -393,7 +393,10 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
       std::array<float, 9> shade{};
       std::array<int, 4> lane_k{};
       int lanes = 0;
-      for (int k = 0; k < ncand; ++k) {
+      // The pixel's own quad (candidate 0) was shaded at this centre in step 2.
+      const int own = out.quad[i] >= 0 ? 1 : 0;
+      if (own) shade[0] = out.intensity[i];
+      for (int k = own; k < ncand; ++k) {
         const auto kk = static_cast<size_t>(k);
         if (cover[kk] == 0) continue;
         if (lanes_ > 1 && lanes < 4 && shades_[static_cast<size_t>(cand[kk])].plain) {
