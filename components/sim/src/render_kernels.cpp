@@ -12,7 +12,7 @@ namespace {
 
 using namespace lanes;
 
-// odd_fraction (texture.hpp) lane by lane in shade_run's 0/1-mask form (equal results).
+// odd_fraction (texture.hpp) lane by lane, its branches as selects (equal results).
 // Kernels use no lambdas: one that the compiler keeps out of line would be built for the
 // baseline ISA and take 32-byte vectors by the wrong ABI inside the AVX2 functions.
 
@@ -30,10 +30,7 @@ EVRACE_LANES_INLINE F odd(F c, F w) {
   const F wd = std_max(w, splat<F>(1e-4f));
   const F hw = 0.5f * wd;
   const F box = (integral(c + hw) - integral(c - hw)) / wd;
-  const F tiny = ones<F>(w < 1e-4f);
-  const F wide = ones<F>(w > 4.0f);
-  const F far = wide * 0.5f + (1.0f - wide) * box;
-  return tiny * point + (1.0f - tiny) * far;
+  return w < 1e-4f ? point : (w > 4.0f ? splat<F>(0.5f) : box);
 }
 
 // QuadForms::hit at N pixel positions.

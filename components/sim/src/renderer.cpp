@@ -150,7 +150,7 @@ inline float shade_plain(const Renderer::QuadForms& f, float inv_cell, float dar
 }
 
 // Shades pixels xa..xb of row py, which all see quad f, into out[xa..xb]: shade_plain's arithmetic
-// with the row's constant terms hoisted and odd_fraction's branches as 0/1 masks (GCC 12 does not
+// with the row's constant terms hoisted and odd_fraction's branches as selects (GCC 12 does not
 // vectorise it, "control flow in loop", hence kernels::shade_run).
 void shade_run(const Renderer::QuadForms& f, float inv_cell, float dark, float bright, float py,
                int xa, int xb, float* out, int lanes) {
@@ -167,8 +167,7 @@ void shade_run(const Renderer::QuadForms& f, float inv_cell, float dark, float b
     const auto point = static_cast<float>(c - 2.0f * floor_(0.5f * c) >= 1.0f);
     const float wd = std::max(w, 1e-4f);
     const float box = (integral(c + 0.5f * wd) - integral(c - 0.5f * wd)) / wd;
-    const auto tiny = static_cast<float>(w < 1e-4f), wide = static_cast<float>(w > 4.0f);
-    return tiny * point + (1.0f - tiny) * (wide * 0.5f + (1.0f - wide) * box);
+    return w < 1e-4f ? point : (w > 4.0f ? 0.5f : box);
   };
   const float wy = f.wy * py + f.w0, uy = f.uy * py + f.u0, vy = f.vy * py + f.v0;
   int x = kernels::shade_run(lanes, f, inv_cell, dark, bright, wy, uy, vy, xa, xb, out);
