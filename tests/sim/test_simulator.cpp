@@ -69,6 +69,27 @@ TEST(Simulator, GivenTicksBetweenSamplesThenBoxesEqualLabelsOfFullRendersAtTheTi
   EXPECT_TRUE(boxes == expected);
 }
 
+TEST(Simulator, GivenUnevenCallsWhenRunThenTheSameEventsAndBoxesAsOneCall) {
+  SimConfig c;
+  c.seed = 8;
+  Simulator whole(c), cut(c);
+  std::vector<events::Event> ea, eb;
+  std::vector<events::Box> ba, bb;
+  whole.run_until(120'000'000, ea, ba);
+  int64_t t = 0;
+  for (const int64_t step : {1'000'000, 7'300'000, 333, 25'000'000, 9'999'667, 16'700'000}) {
+    t += step;
+    const size_t before = eb.size();
+    cut.run_until(t, eb, bb);
+    EXPECT_EQ(cut.time_ns(), t);
+    for (size_t i = before; i < eb.size(); ++i) ASSERT_LE(eb[i].t_ns, t);
+  }
+  cut.run_until(120'000'000, eb, bb);
+  ASSERT_GT(ea.size(), 1000u);
+  EXPECT_TRUE(ea == eb);
+  EXPECT_TRUE(ba == bb);
+}
+
 TEST(Simulator, GivenSameSeedWhenRunTwiceThenIdenticalEventsAndBoxes) {
   auto run = [](uint64_t seed) {
     SimConfig c = spin_config();

@@ -175,27 +175,42 @@ double Simulator::flow_bound_pxps(int64_t t_ns) const {
   return std::sqrt(best);
 }
 
-void Simulator::run_until(int64_t t_end_ns, std::vector<events::Event>& events,
-                          std::vector<events::Box>& boxes) {
+void Simulator::label_ticks_up_to(int64_t t_ns, std::vector<events::Box>& boxes) {
   const auto label_period_ns =
       static_cast<int64_t>(std::llround(1e9 / config_.sampling.label_rate_hz));
+  while (next_label_ns_ <= t_ns) {
+    label_at(next_label_ns_, boxes);
+    next_label_ns_ += label_period_ns;
+  }
+}
+
+void Simulator::run_until(int64_t t_end_ns, std::vector<events::Event>& events,
+                          std::vector<events::Box>& boxes) {
   const auto min_dt_ns = static_cast<int64_t>(std::llround(1e9 / config_.sampling.max_rate_hz));
   const auto max_dt_ns = static_cast<int64_t>(std::llround(1e9 / config_.sampling.min_rate_hz));
   const double target_change = config_.sampling.change_fraction *
                                std::min(config_.events.threshold_on, config_.events.threshold_off);
-  while (true) {
-    // The ticks up to this sample (they do not shape the sampling: labels need no events).
-    while (next_label_ns_ <= model_.time_ns() && next_label_ns_ <= t_end_ns) {
-      label_at(next_label_ns_, boxes);
-      next_label_ns_ += label_period_ns;
-    }
-    if (model_.time_ns() >= t_end_ns) break;
-    const int64_t t = std::min(model_.time_ns() + dt_ns_, t_end_ns);
+  // Events the last step made past the previous end (time ordered).
+  const auto due = std::upper_bound(pending_.begin(), pending_.end(), t_end_ns,
+                                    [](int64_t t, const events::Event& e) { return t < e.t_ns; });
+  events.insert(events.end(), pending_.begin(), due);
+  pending_.erase(pending_.begin(), due);
+  // The samples do not stop at t_end_ns: the last one may pass it and keep its later events for
+  // the next call, so that the events do not depend on how the run is cut into calls.
+  while (model_.time_ns() < t_end_ns) {
+    const int64_t t = model_.time_ns() + dt_ns_;
     render_at(t);
     const auto t0 = std::chrono::steady_clock::now();
     const int64_t step_ns = t - model_.time_ns();
-    model_.step(frame_.intensity.data(), t, events);
+    step_events_.clear();
+    model_.step(frame_.intensity.data(), t, step_events_);
+    const auto split = std::upper_bound(step_events_.begin(), step_events_.end(), t_end_ns,
+                                        [](int64_t x, const events::Event& e) { return x < e.t_ns; });
+    events.insert(events.end(), step_events_.begin(), split);
+    pending_.insert(pending_.end(), split, step_events_.end());
     stats_.events_s += seconds_since(t0);
+    // Ticks up to this sample (labels need no events and do not shape the sampling).
+    label_ticks_up_to(std::min(t, t_end_ns), boxes);
     double next = static_cast<double>(max_dt_ns);
     if (config_.sampling.flow_px_per_sample > 0) {
       // Next interval from the optic-flow bound at the new sample (ESIM's bound).
@@ -209,6 +224,8 @@ void Simulator::run_until(int64_t t_end_ns, std::vector<events::Event>& events,
     }
     dt_ns_ = std::clamp(static_cast<int64_t>(std::min(next, 9e18)), min_dt_ns, max_dt_ns);
   }
+  label_ticks_up_to(t_end_ns, boxes);
+  delivered_ns_ = std::max(delivered_ns_, t_end_ns);
 }
 
 RecordingSummary write_recording(Simulator& sim, const std::filesystem::path& stem,

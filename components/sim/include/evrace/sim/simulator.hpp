@@ -108,11 +108,13 @@ class Simulator {
   explicit Simulator(const SimConfig& config);
 
   // Simulates up to t_end_ns (sensor time from 0) and appends the events (time ordered, each
-  // chunk continuing the previous) and the boxes of every label tick <= t_end_ns.
+  // chunk continuing the previous) and the boxes of every label tick <= t_end_ns. The output does
+  // not depend on how a run is cut into calls (the last sample may pass t_end_ns; its later
+  // events wait for the next call).
   void run_until(int64_t t_end_ns, std::vector<events::Event>& events,
                  std::vector<events::Box>& boxes);
 
-  int64_t time_ns() const { return model_.time_ns(); }
+  int64_t time_ns() const { return delivered_ns_; }  // events and boxes delivered up to here
   const Scene& scene() const { return scene_; }
   const PinholeCamera& camera() const { return camera_; }
   const Frame& last_frame() const { return frame_; }
@@ -123,6 +125,7 @@ class Simulator {
  private:
   void render_at(int64_t t_ns);
   void label_at(int64_t t_ns, std::vector<events::Box>& boxes);
+  void label_ticks_up_to(int64_t t_ns, std::vector<events::Box>& boxes);
   double flow_bound_pxps(int64_t t_ns) const;  // image motion bound at t from the trajectory
 
   SimConfig config_;
@@ -134,6 +137,9 @@ class Simulator {
   Frame frame_;
   Frame label_frame_;  // visibility of a label tick between samples
   int64_t next_label_ns_ = 0;
+  int64_t delivered_ns_ = 0;                // the last run_until end
+  std::vector<events::Event> pending_;      // events of the last step after delivered_ns_
+  std::vector<events::Event> step_events_;  // one step's events
   int64_t dt_ns_ = 0;
   SimulatorStats stats_;
 };
