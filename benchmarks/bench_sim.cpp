@@ -3,6 +3,9 @@
 // renderer and the event model alone.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include "evrace/sim/simd.hpp"
@@ -65,6 +68,44 @@ void BM_SimSamplingBound(benchmark::State& state) {
   run_sim(state, c);
 }
 BENCHMARK(BM_SimSamplingBound)->Arg(0)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(30);
+
+// Fidelity of the sampling bound: the default path's first 0.3 s at a flow bound of arg / 10 px
+// against a 0.25 px reference, events counted per pixel, polarity and 5 ms bin. Counters:
+// "misplaced" = sum |count - reference| / reference events (0 = the same events in the same
+// bins), "events_vs_ref" = events / reference events.
+std::vector<evrace::events::Event> first_300ms(double flow_px) {
+  SimConfig c;
+  c.sampling.flow_px_per_sample = flow_px;
+  Simulator sim(c);
+  std::vector<evrace::events::Event> ev;
+  std::vector<evrace::events::Box> boxes;
+  sim.run_until(300'000'000, ev, boxes);
+  return ev;
+}
+
+std::vector<int32_t> binned(const std::vector<evrace::events::Event>& ev) {
+  constexpr int64_t bin_ns = 5'000'000;
+  std::vector<int32_t> counts(240 * 180 * 2 * 60, 0);
+  for (const auto& e : ev) {
+    const auto b = static_cast<size_t>(std::min<int64_t>(e.t_ns / bin_ns, 59));
+    ++counts[((b * 180 + e.y) * 240 + e.x) * 2 + e.p];
+  }
+  return counts;
+}
+
+void BM_SimSamplingFidelity(benchmark::State& state) {
+  static const std::vector<evrace::events::Event> reference = first_300ms(0.25);
+  static const std::vector<int32_t> ref_bins = binned(reference);
+  std::vector<evrace::events::Event> ev;
+  for (auto _ : state) ev = first_300ms(static_cast<double>(state.range(0)) / 10.0);
+  const std::vector<int32_t> bins = binned(ev);
+  double diff = 0;
+  for (size_t i = 0; i < bins.size(); ++i) diff += std::abs(bins[i] - ref_bins[i]);
+  state.counters["misplaced"] = diff / static_cast<double>(reference.size());
+  state.counters["events_vs_ref"] =
+      static_cast<double>(ev.size()) / static_cast<double>(reference.size());
+}
+BENCHMARK(BM_SimSamplingFidelity)->Arg(5)->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_SimSpin(benchmark::State& state) {
   SimConfig c;
