@@ -220,10 +220,39 @@ void EventModel::add_noise(const float* intensity, double dt, int64_t t0_ns,
   }
 }
 
+namespace {
+
+// LSD radix sort, 11 bits per pass over the bits the largest key uses (about 4 passes for a step's
+// keys instead of a comparison sort's log2(n) ~ 11 levels). Stable, so equal keys keep order.
+void radix_sort(std::vector<uint64_t>& keys, std::vector<uint64_t>& scratch) {
+  if (keys.size() < 64) {
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  uint64_t top = 0;
+  for (const uint64_t k : keys) top |= k;
+  scratch.resize(keys.size());
+  constexpr int kBits = 11;
+  constexpr size_t kBuckets = size_t{1} << kBits;
+  for (int shift = 0; shift < 64 && (top >> shift) != 0; shift += kBits) {
+    size_t count[kBuckets] = {};
+    for (const uint64_t k : keys) ++count[(k >> shift) & (kBuckets - 1)];
+    size_t sum = 0;
+    for (size_t& c : count) {
+      const size_t n = c;
+      c = sum;
+      sum += n;
+    }
+    for (const uint64_t k : keys) scratch[count[(k >> shift) & (kBuckets - 1)]++] = k;
+    keys.swap(scratch);
+  }
+}
+
+}  // namespace
+
 void EventModel::sort_step_events(std::vector<events::Event>& ev, size_t first, int64_t t0_ns) {
   // By (t, y, x, p). An event fits one 64-bit key (time since the step's start: 30 bits, y and x:
-  // 14 bits each, p: 1), and integer keys sort about 3x faster than the four-field comparison;
-  // the events are rebuilt from the sorted keys.
+  // 14 bits each, p: 1); the keys are radix sorted and the events rebuilt from them.
   const auto begin = ev.begin() + static_cast<long>(first);
   keys_.clear();
   bool packable = true;
@@ -245,7 +274,7 @@ void EventModel::sort_step_events(std::vector<events::Event>& ev, size_t first, 
     });
     return;
   }
-  std::sort(keys_.begin(), keys_.end());
+  radix_sort(keys_, key_scratch_);
   auto it = begin;
   for (const uint64_t k : keys_) {
     *it++ = events::Event{t0_ns + static_cast<int64_t>(k >> 29),

@@ -101,7 +101,7 @@ class EventModel {
   uint64_t seed_;
   std::vector<float> c_on_, c_off_, leak_, lp_, ref_, lp_next_;
   std::vector<int64_t> last_event_ns_;
-  std::vector<uint64_t> keys_;  // packed events of one step, for the sort
+  std::vector<uint64_t> keys_, key_scratch_;  // packed events of one step, for the sort
   std::vector<uint32_t> busy_;  // pixels the lanes left to emit_pixel
   int lanes_ = 1;               // resolved simd_lanes
   struct HotPixel {
