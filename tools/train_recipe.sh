@@ -1,10 +1,11 @@
 #!/bin/bash
 # The recipe behind models/gate_detector.evnn (docs/MODEL.md): simulate the data sets, train the
-# paper's three stages and the two real-data-only baselines, evaluate the four variants.
+# paper's three stages (the third continued for 200 more updates) and the two real-data-only
+# baselines, evaluate the four variants.
 #
 # Usage: bash tools/train_recipe.sh OUT_DIR [SCALE]
 #   OUT_DIR  work folder (data sets, runs, logs, tables); about 12 GB at SCALE 1
-#   SCALE    multiplies every stage's window count and step schedule (default 1: about 1 h 40 min on 2 cores, plus 10 min of datagen)
+#   SCALE    multiplies every stage's window count and step schedule (default 1: about 2 h 50 min on 2 cores, plus 10 min of datagen)
 #
 # The two chains (transfer: sim-vgg -> real-vgg -> rnn-transfer; baselines: real-only-vgg ->
 # real-only-rnn) run side by side with one engine thread each: on this 2-core machine that gives
@@ -62,6 +63,12 @@ transfer_chain() {
   evaluate s2_real_vgg 1
   train s3_rnn_transfer --stage rnn-transfer --data real --init runs/s2_real_vgg --windows "$(windows 60000)" \
     --lr 3e-4 --warmup "$(windows 20)" --lr-step "$(windows 140)" --lr-gamma 0.3 --fp16
+  evaluate s3_rnn_transfer 1
+  # Stage 3 continued (the shipped model): 200 more recurrent updates, lanes in another order.
+  # The real-only-rnn stage is the one that takes a recurrent --init.
+  train s4_rnn_continued --stage real-only-rnn --data real --init runs/s3_rnn_transfer \
+    --windows "$(windows 60000)" --lr 2e-4 --warmup "$(windows 5)" --lr-step "$(windows 120)" \
+    --lr-gamma 0.3 --seed 2 --fp16
 }
 baseline_chain() {
   train r_vgg --stage real-only-vgg --data real --windows "$(windows 30000)" --lr 1e-4 --warmup 100 \
@@ -88,7 +95,7 @@ baseline_chain &
 b=$!
 wait $a
 wait $b
-evaluate s3_rnn_transfer 1 &
+evaluate s4_rnn_continued 1 &
 a=$!
 evaluate r_rnn 1 &
 b=$!
@@ -96,4 +103,4 @@ wait $a
 wait $b
 cat eval_*.txt
 stamp done
-echo "train_recipe: the shipped model is $out/runs/s3_rnn_transfer/model.evnn"
+echo "train_recipe: the shipped model is $out/runs/s4_rnn_continued/model.evnn"
