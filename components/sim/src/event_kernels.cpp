@@ -18,8 +18,10 @@ EVRACE_LANES_INLINE size_t log_step_n(const LogStep& s, size_t n, float& max_cha
   size_t i = 0;
   for (; i + N <= n; i += N) {
     const F in = load<F>(s.intensity + i);
-    const F lin = s.ln_lin_log_dn + (in - t) / t;
-    const F target = in >= t ? lanes::fast_ln(in) : lin;
+    const auto bright = in >= t;
+    const F ln = lanes::fast_ln(in);
+    // The linear part (a division) only where a lane is below the lin-log level.
+    const F target = any(~bright) ? (bright ? ln : s.ln_lin_log_dn + (in - t) / t) : ln;
     const F lp0 = load<F>(s.lp + i);
     F lp1 = target;
     if (s.filter) {
