@@ -1,11 +1,11 @@
 #!/bin/bash
 # The recipe behind models/gate_detector.evnn (docs/MODEL.md): simulate the data sets, train the
-# paper's three stages (the third continued for 200 more updates) and the two real-data-only
+# paper's three stages (the third continued for 400 more updates) and the two real-data-only
 # baselines, evaluate the four variants.
 #
 # Usage: bash tools/train_recipe.sh OUT_DIR [SCALE]
 #   OUT_DIR  work folder (data sets, runs, logs, tables); about 12 GB at SCALE 1
-#   SCALE    multiplies every stage's window count and step schedule (default 1: about 2 h 50 min on 2 cores, plus 10 min of datagen)
+#   SCALE    multiplies every stage's window count and step schedule (default 1: about 3 h 30 min on 2 cores, plus 10 min of datagen)
 #
 # The two chains (transfer: sim-vgg -> real-vgg -> rnn-transfer; baselines: real-only-vgg ->
 # real-only-rnn) run side by side with one engine thread each: on this 2-core machine that gives
@@ -45,7 +45,7 @@ train() {  # name, then evrace train options
   if [ -f "runs/$name/model.evnn" ]; then return; fi
   stamp "$name start"
   if [ -d "runs/$name/checkpoint" ]; then set -- "$@" --resume; fi
-  "$evrace" train "$@" --out "runs/$name" --threads 1 --no-val --progress > "logs/$name.log" 2>&1
+  "$evrace" train "$@" --out "runs/$name" --threads "${THREADS:-1}" --no-val --progress > "logs/$name.log" 2>&1
   stamp "$name end"
 }
 
@@ -69,6 +69,11 @@ transfer_chain() {
   train s4_rnn_continued --stage real-only-rnn --data real --init runs/s3_rnn_transfer \
     --windows "$(windows 60000)" --lr 2e-4 --warmup "$(windows 5)" --lr-step "$(windows 120)" \
     --lr-gamma 0.3 --seed 2 --fp16
+  evaluate s4_rnn_continued 1
+  # And once more (the shipped model), alone on the machine by then: two engine threads.
+  THREADS=2 train s5_rnn_continued2 --stage real-only-rnn --data real --init runs/s4_rnn_continued \
+    --windows "$(windows 60000)" --lr 2e-4 --warmup "$(windows 5)" --lr-step "$(windows 120)" \
+    --lr-gamma 0.3 --seed 3 --fp16
 }
 baseline_chain() {
   train r_vgg --stage real-only-vgg --data real --windows "$(windows 30000)" --lr 1e-4 --warmup 100 \
@@ -95,7 +100,7 @@ baseline_chain &
 b=$!
 wait $a
 wait $b
-evaluate s4_rnn_continued 1 &
+evaluate s5_rnn_continued2 2 &
 a=$!
 evaluate r_rnn 1 &
 b=$!
@@ -103,4 +108,4 @@ wait $a
 wait $b
 cat eval_*.txt
 stamp done
-echo "train_recipe: the shipped model is $out/runs/s4_rnn_continued/model.evnn"
+echo "train_recipe: the shipped model is $out/runs/s5_rnn_continued2/model.evnn"
