@@ -7,6 +7,15 @@
 
 namespace evrace::sim::kernels {
 
+namespace {
+// Largest of p[0..n), n > 0 (the lanes' tail and the scalar width).
+[[maybe_unused]] float max_scalar(const float* p, size_t n) {
+  float r = p[0];
+  for (size_t i = 1; i < n; ++i) r = r < p[i] ? p[i] : r;
+  return r;
+}
+}  // namespace
+
 #if defined(EVRACE_SIM_LANES)
 namespace {
 
@@ -192,18 +201,16 @@ EVRACE_LANES_INLINE int cover_samples_n(const QuadForms* forms, const int* cand,
 template <int N>
 EVRACE_LANES_INLINE float max_value_n(const float* p, size_t n) {
   using F = typename V<N>::F;
-  F m = splat<F>(0.0f);
-  size_t i = 0;
-  if (n >= static_cast<size_t>(N)) {
-    m = load<F>(p);
-    for (; i + N <= n; i += N) {
-      const F v = load<F>(p + i);
-      m = m < v ? v : m;
-    }
+  if (n < static_cast<size_t>(N)) return max_scalar(p, n);
+  F m = load<F>(p);
+  size_t i = N;
+  for (; i + N <= n; i += N) {
+    const F v = load<F>(p + i);
+    m = m < v ? v : m;
   }
-  float r = i > 0 ? max_lane(m) : p[0];
-  for (; i < n; ++i) r = r < p[i] ? p[i] : r;
-  return r;
+  const float r = max_lane(m);
+  const float tail = i < n ? max_scalar(p + i, n - i) : r;
+  return r < tail ? tail : r;
 }
 
 template <int N>
@@ -291,9 +298,7 @@ float max_value(int lanes, const float* p, size_t n) {
   if (lanes == 8) return max_value_8(p, n);
 #endif
   if (lanes == 4) return max_value_n<4>(p, n);
-  float r = p[0];
-  for (size_t i = 1; i < n; ++i) r = r < p[i] ? p[i] : r;
-  return r;
+  return max_scalar(p, n);
 }
 
 int run_end(int lanes, const int16_t* ids, int x, int width) {
@@ -344,11 +349,7 @@ int visibility_run(int, const QuadForms&, float, float, int xa, int, int16_t, fl
   return xa;
 }
 int edge_row(int, const int16_t*, int, uint8_t*) { return 1; }
-float max_value(int, const float* p, size_t n) {
-  float r = n > 0 ? p[0] : 0.0f;
-  for (size_t i = 1; i < n; ++i) r = r < p[i] ? p[i] : r;
-  return r;
-}
+float max_value(int, const float* p, size_t n) { return n > 0 ? max_scalar(p, n) : 0.0f; }
 int run_end(int, const int16_t*, int x, int) { return x; }
 int cover_samples(int, const QuadForms*, const int*, int, int, int, const float*, const float*,
                   int, float, int*, int&) {

@@ -150,25 +150,12 @@ inline float shade_plain(const Renderer::QuadForms& f, float inv_cell, float dar
 }
 
 // Shades pixels xa..xb of row py, which all see quad f, into out[xa..xb]: shade_plain's arithmetic
-// with the row's constant terms hoisted and odd_fraction's branches as selects (GCC 12 does not
-// vectorise it, "control flow in loop", hence kernels::shade_run).
+// with the row's constant terms hoisted. kernels::shade_run takes all but a tail of the run (GCC 12
+// does not vectorise odd_fraction's branches, "control flow in loop"); the scalar loop below is
+// what its lanes reproduce bit for bit.
 void shade_run(const Renderer::QuadForms& f, float inv_cell, float dark, float bright, float py,
                int xa, int xb, float* out, int lanes) {
-  // Selects as arithmetic on 0/1 masks: the results equal odd_fraction's.
-  auto floor_ = [](float a) {
-    const auto t = static_cast<float>(static_cast<int32_t>(a));
-    return t - static_cast<float>(t > a);
-  };
-  auto integral = [&](float a) {
-    const float half = floor_(0.5f * a);
-    return half + std::max(a - 2.0f * half - 1.0f, 0.0f);
-  };
-  auto odd = [&](float c, float w) {
-    const auto point = static_cast<float>(c - 2.0f * floor_(0.5f * c) >= 1.0f);
-    const float wd = std::max(w, 1e-4f);
-    const float box = (integral(c + 0.5f * wd) - integral(c - 0.5f * wd)) / wd;
-    return w < 1e-4f ? point : (w > 4.0f ? 0.5f : box);
-  };
+  using texture_detail::odd_fraction;
   const float wy = f.wy * py + f.w0, uy = f.uy * py + f.u0, vy = f.vy * py + f.v0;
   int x = kernels::shade_run(lanes, f, inv_cell, dark, bright, wy, uy, vy, xa, xb, out);
   for (; x <= xb; ++x) {
@@ -178,8 +165,8 @@ void shade_run(const Renderer::QuadForms& f, float inv_cell, float dark, float b
     const float v = (f.vx * px + vy) * inv;
     const float fu = (std::fabs((f.ux - u * f.wx) * inv) + std::fabs((f.uy - u * f.wy) * inv));
     const float fv = (std::fabs((f.vx - v * f.wx) * inv) + std::fabs((f.vy - v * f.wy) * inv));
-    const float ou = odd(u * inv_cell, fu * inv_cell);
-    const float ov = odd(v * inv_cell, fv * inv_cell);
+    const float ou = odd_fraction(u * inv_cell, fu * inv_cell);
+    const float ov = odd_fraction(v * inv_cell, fv * inv_cell);
     const float b_share = ou * (1.0f - ov) + ov * (1.0f - ou);
     out[x] = dark + (bright - dark) * b_share;
   }
@@ -279,8 +266,7 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
     float* intensity = out.intensity.data() + row;
     for (int x = 0; x < W;) {
       const int q = ids[x];
-      int end = x + 1;
-      end = kernels::run_end(lanes_, ids, end, W);
+      int end = kernels::run_end(lanes_, ids, x + 1, W);
       while (end < W && ids[end] == q) ++end;
       if (q >= 0) {
         const QuadShade& sh = shades_[static_cast<size_t>(q)];
