@@ -21,6 +21,12 @@ void check(double value, double lo, double hi, const char* name) {
   }
 }
 
+// The first of time-ordered events later than t_ns.
+std::vector<events::Event>::iterator first_after(std::vector<events::Event>& ev, int64_t t_ns) {
+  return std::upper_bound(ev.begin(), ev.end(), t_ns,
+                          [](int64_t t, const events::Event& e) { return t < e.t_ns; });
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -191,8 +197,7 @@ void Simulator::run_until(int64_t t_end_ns, std::vector<events::Event>& events,
   const double target_change = config_.sampling.change_fraction *
                                std::min(config_.events.threshold_on, config_.events.threshold_off);
   // Events the last step made past the previous end (time ordered).
-  const auto due = std::upper_bound(pending_.begin(), pending_.end(), t_end_ns,
-                                    [](int64_t t, const events::Event& e) { return t < e.t_ns; });
+  const auto due = first_after(pending_, t_end_ns);
   events.insert(events.end(), pending_.begin(), due);
   pending_.erase(pending_.begin(), due);
   // The samples do not stop at t_end_ns: the last one may pass it and keep its later events for
@@ -204,8 +209,7 @@ void Simulator::run_until(int64_t t_end_ns, std::vector<events::Event>& events,
     const int64_t step_ns = t - model_.time_ns();
     step_events_.clear();
     model_.step(frame_.intensity.data(), t, step_events_);
-    const auto split = std::upper_bound(step_events_.begin(), step_events_.end(), t_end_ns,
-                                        [](int64_t x, const events::Event& e) { return x < e.t_ns; });
+    const auto split = first_after(step_events_, t_end_ns);
     events.insert(events.end(), step_events_.begin(), split);
     pending_.insert(pending_.end(), split, step_events_.end());
     stats_.events_s += seconds_since(t0);

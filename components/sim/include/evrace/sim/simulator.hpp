@@ -117,7 +117,7 @@ class Simulator {
   int64_t time_ns() const { return delivered_ns_; }  // events and boxes delivered up to here
   const Scene& scene() const { return scene_; }
   const PinholeCamera& camera() const { return camera_; }
-  const Frame& last_frame() const { return frame_; }
+  const Frame& last_frame() const { return frame_; }  // the latest sample (may be past time_ns())
   const EventModelStats& event_stats() const { return model_.stats(); }
   const SimulatorStats& stats() const { return stats_; }
   events::Resolution resolution() const { return {camera_.width, camera_.height}; }
