@@ -57,6 +57,43 @@ void row_span(const Renderer::QuadForms& f, float py, int& xa, int& xb) {
   xb = std::min(xb, static_cast<int>(std::floor(hi - 0.5f)) + 2);
 }
 
+// The candidate quads of edge pixel (x, y): its own quad first (it wins exact depth ties), then
+// the other quads of its 3 x 3 neighbourhood in row-major order, each once. Returns the count.
+int gather_candidates(const int16_t* ids, int W, int H, int x, int y, std::array<int, 9>& cand) {
+  int ncand = 0;
+  const auto add = [&](int q) {
+    if (q < 0) return;
+    for (int k = 0; k < ncand; ++k) {
+      if (cand[static_cast<size_t>(k)] == q) return;
+    }
+    cand[static_cast<size_t>(ncand++)] = q;
+  };
+  const int16_t* centre = ids + static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
+  add(*centre);
+  if (x > 0 && y > 0 && x + 1 < W && y + 1 < H) {
+    // Interior: the 9 ids without bounds tests; most edge pixels see only 2 quads, so most are
+    // the same id as the one just added.
+    const int16_t* r = centre - W - 1;
+    for (int dy = 0; dy < 3; ++dy, r += W) {
+      int last = -2;
+      for (int dx = 0; dx < 3; ++dx) {
+        if (r[dx] == last) continue;  // a repeat of its left neighbour is already a candidate
+        last = r[dx];
+        add(last);
+      }
+    }
+    return ncand;
+  }
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int xx = x + dx, yy = y + dy;
+      if (xx < 0 || yy < 0 || xx >= W || yy >= H) continue;
+      add(ids[static_cast<size_t>(yy) * static_cast<size_t>(W) + static_cast<size_t>(xx)]);
+    }
+  }
+  return ncand;
+}
+
 }  // namespace
 
 Renderer::Renderer(const PinholeCamera& camera, const RenderConfig& config)
@@ -331,21 +368,7 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
       const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
       std::array<int, 9> cand{};
       std::array<int, 9> cover{};
-      // The pixel's own quad first (it wins exact depth ties), then its neighbours' quads.
-      int ncand = 0;
-      if (out.quad[i] >= 0) cand[static_cast<size_t>(ncand++)] = out.quad[i];
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int xx = x + dx, yy = y + dy;
-          if (xx < 0 || yy < 0 || xx >= W || yy >= H) continue;
-          const int q = out.quad[static_cast<size_t>(yy) * static_cast<size_t>(W) +
-                                 static_cast<size_t>(xx)];
-          if (q < 0 || std::find(cand.begin(), cand.begin() + ncand, q) != cand.begin() + ncand) {
-            continue;
-          }
-          cand[static_cast<size_t>(ncand++)] = q;
-        }
-      }
+      const int ncand = gather_candidates(out.quad.data(), W, H, x, y, cand);
       int hits = 0;
       const int k0 = kernels::cover_samples(lanes_, forms_.data(), cand.data(), ncand, x, y,
                                             off_x.data(), off_y.data(), samples, max_id,
