@@ -90,11 +90,24 @@ EVRACE_LANES_INLINE F abs(F a) {
   return std::bit_cast<F>(std::bit_cast<I>(a) & 0x7fffffff);
 }
 
+// Whether any lane is set. Folded in halves (the plain lane loop became 8 extracts and 7 ORs).
 template <class I>
 EVRACE_LANES_INLINE bool any(I mask) {
-  int32_t acc = 0;
-  for (int k = 0; k < static_cast<int>(sizeof(I) / 4); ++k) acc |= mask[k];
-  return acc != 0;
+  constexpr int n = static_cast<int>(sizeof(I) / 4);
+  if constexpr (n == 8) {
+    typedef int32_t I4 __attribute__((vector_size(16)));
+    const I4 lo = __builtin_shufflevector(mask, mask, 0, 1, 2, 3);
+    const I4 hi = __builtin_shufflevector(mask, mask, 4, 5, 6, 7);
+    return any(lo | hi);
+  } else if constexpr (n == 4) {
+    typedef int64_t Q __attribute__((vector_size(16)));
+    const Q q = std::bit_cast<Q>(mask);
+    return (q[0] | q[1]) != 0;
+  } else {
+    int32_t acc = 0;
+    for (int k = 0; k < n; ++k) acc |= mask[k];
+    return acc != 0;
+  }
 }
 
 template <class F>
