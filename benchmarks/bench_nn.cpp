@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "evrace/nn/allocator_tuning.hpp"
+#include "evrace/nn/batch_norm_relu.hpp"
 #include "evrace/nn/models.hpp"
 #include "evrace/nn/random.hpp"
 #include "evrace/nn/yolo.hpp"
@@ -111,6 +112,30 @@ BENCHMARK(BM_SubmanifoldConv)
     ->Args({11, 15, 165, 256, 256, 1, 1})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
+
+// Batch norm + ReLU in training mode (batch statistics), forward and backward; args: sites,
+// channels. The sizes of block 1 (about 5,500 sites x 16) and block 3 (1,700 x 64).
+void BM_BatchNormReluTrain(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  const auto channels = static_cast<int>(state.range(1));
+  const ActiveSetPtr sites = gate_like_sites(191, 255, n, 1);
+  Random rng(3);
+  const Tensor x = random_features(sites, channels, rng);
+  const Tensor grad = random_features(sites, channels, rng);
+  tune_allocator_for_inference();  // as evrace train does
+  BatchNormReLU bn(channels, "bn");
+  RunOptions run;
+  run.record = true;
+  run.training = true;
+  for (auto _ : state) {
+    Tensor y = bn.forward(x, run);
+    Tensor g = bn.backward(grad, run);
+    benchmark::DoNotOptimize(y.values.data());
+    benchmark::DoNotOptimize(g.values.data());
+  }
+  state.counters["values"] = static_cast<double>(x.values.size());
+}
+BENCHMARK(BM_BatchNormReluTrain)->Args({5500, 16})->Args({1700, 64})->Unit(benchmark::kMicrosecond);
 
 void BM_RulebookSubmanifold(benchmark::State& state) {
   const ActiveSetPtr proto = gate_like_sites(191, 255, 10000, 1);

@@ -3,10 +3,23 @@
 
 #include "evrace/nn/batch_norm_relu.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace evrace::nn {
+
+namespace {
+
+// The gradient after the ReLU: zero (+0) where the output was clipped. A bit mask rather than a
+// ?: so that it compiles without a branch (the mask is random: a branch mispredicts half the time).
+inline float relu_gradient(float grad, float output) {
+  const uint32_t keep = output > 0.0F ? 0xffffffffU : 0U;
+  return std::bit_cast<float>(std::bit_cast<uint32_t>(grad) & keep);
+}
+
+}  // namespace
 
 BatchNormReLU::BatchNormReLU(int32_t channels, std::string name)
     : channels_(channels), name_(std::move(name)) {
@@ -109,30 +122,54 @@ Tensor BatchNormReLU::backward(const Tensor& grad_output, const RunOptions& /*ru
   saved_.pop_back();
   require_same_shape(grad_output, saved.output, name_);
   const Eigen::Index n = grad_output.values.rows();
-  // Gradient after the ReLU: zero where the output was clipped.
-  Matrix g = (saved.output.values.array() > 0.0F).select(grad_output.values, 0.0F);
-  std::vector<double> sum_g(static_cast<size_t>(channels_), 0.0);
-  std::vector<double> sum_g_xhat(static_cast<size_t>(channels_), 0.0);
+  const auto C = static_cast<size_t>(channels_);
+  // Flat row-major loops over plain pointers (the compiler vectorises them over the channels);
+  // each sum still runs serially in row order, in double, so the results do not change.
+  const float* __restrict go = grad_output.values.data();
+  const float* __restrict y = saved.output.values.data();
+  const float* __restrict xh = saved.normalised.data();
+  std::vector<double> sums(2 * C, 0.0);
+  double* __restrict sum_g = sums.data();
+  double* __restrict sum_g_xhat = sums.data() + C;
   for (Eigen::Index r = 0; r < n; ++r) {
-    for (int32_t c = 0; c < channels_; ++c) {
-      sum_g[c] += g(r, c);
-      sum_g_xhat[c] += static_cast<double>(g(r, c)) * saved.normalised(r, c);
+    const size_t row = static_cast<size_t>(r) * C;
+    for (size_t c = 0; c < C; ++c) {
+      const float g = relu_gradient(go[row + c], y[row + c]);
+      sum_g[c] += g;
+      sum_g_xhat[c] += static_cast<double>(g) * xh[row + c];
     }
   }
-  for (int32_t c = 0; c < channels_; ++c) {
-    beta_grad_(0, c) += static_cast<float>(sum_g[c]);
-    gamma_grad_(0, c) += static_cast<float>(sum_g_xhat[c]);
+  std::vector<double> scales(C);
+  double* __restrict scale = scales.data();
+  for (size_t c = 0; c < C; ++c) {
+    beta_grad_(0, static_cast<Eigen::Index>(c)) += static_cast<float>(sum_g[c]);
+    gamma_grad_(0, static_cast<Eigen::Index>(c)) += static_cast<float>(sum_g_xhat[c]);
+    scale[c] = static_cast<double>(gamma_(0, static_cast<Eigen::Index>(c))) *
+               saved.inv_std[static_cast<Eigen::Index>(c)];
   }
-  Tensor grad_in = zeros_like(saved.output);
+  Tensor grad_in;
+  grad_in.sites = saved.output.sites;
+  grad_in.channels = saved.output.channels;
+  grad_in.rows = saved.output.rows;
+  grad_in.cols = saved.output.cols;
+  grad_in.values.resize(n, saved.output.values.cols());
+  float* __restrict gi = grad_in.values.data();
+  const auto dn = static_cast<double>(n);
   for (Eigen::Index r = 0; r < n; ++r) {
-    for (int32_t c = 0; c < channels_; ++c) {
-      const double scale = static_cast<double>(gamma_(0, c)) * saved.inv_std[c];
-      double d = g(r, c);
-      if (saved.batch_statistics) {
-        // The batch mean and variance depend on every row: subtract their share.
-        d -= (sum_g[c] + saved.normalised(r, c) * sum_g_xhat[c]) / static_cast<double>(n);
+    const size_t row = static_cast<size_t>(r) * C;
+    if (saved.batch_statistics) {
+      // The batch mean and variance depend on every row: subtract their share.
+      for (size_t c = 0; c < C; ++c) {
+        const float g = relu_gradient(go[row + c], y[row + c]);
+        const double d = static_cast<double>(g) -
+                         (sum_g[c] + static_cast<double>(xh[row + c]) * sum_g_xhat[c]) / dn;
+        gi[row + c] = static_cast<float>(scale[c] * d);
       }
-      grad_in.values(r, c) = static_cast<float>(scale * d);
+    } else {
+      for (size_t c = 0; c < C; ++c) {
+        const float g = relu_gradient(go[row + c], y[row + c]);
+        gi[row + c] = static_cast<float>(scale[c] * static_cast<double>(g));
+      }
     }
   }
   return grad_in;
