@@ -15,6 +15,7 @@
 
 #include "evrace/nn/allocator_tuning.hpp"
 #include "evrace/nn/batch_norm_relu.hpp"
+#include "evrace/nn/sparse_max_pool3x3s2.hpp"
 #include "evrace/nn/models.hpp"
 #include "evrace/nn/random.hpp"
 #include "evrace/nn/yolo.hpp"
@@ -136,6 +137,31 @@ void BM_BatchNormReluTrain(benchmark::State& state) {
   state.counters["values"] = static_cast<double>(x.values.size());
 }
 BENCHMARK(BM_BatchNormReluTrain)->Args({5500, 16})->Args({1700, 64})->Unit(benchmark::kMicrosecond);
+
+// Sparse 3x3 stride-2 max pool, forward recorded for backward (argmax kept) and backward; args:
+// sites, channels (block 1's pool: about 5,500 sites x 16).
+void BM_SparseMaxPoolTrain(benchmark::State& state) {
+  const ActiveSetPtr sites = gate_like_sites(191, 255, static_cast<int>(state.range(0)), 1);
+  Random rng(4);
+  const auto channels = static_cast<int>(state.range(1));
+  const Tensor x = random_features(sites, channels, rng);
+  sites->downsample();  // the rulebook is built once, outside the timing
+  tune_allocator_for_inference();
+  SparseMaxPool3x3s2 pool("pool");
+  RunOptions run;
+  run.record = true;
+  run.training = true;
+  const Tensor y0 = pool.forward(x, run);
+  const Tensor grad = random_features(y0.sites, channels, rng);
+  pool.backward(grad, run);
+  for (auto _ : state) {
+    Tensor y = pool.forward(x, run);
+    Tensor g = pool.backward(grad, run);
+    benchmark::DoNotOptimize(y.values.data());
+    benchmark::DoNotOptimize(g.values.data());
+  }
+}
+BENCHMARK(BM_SparseMaxPoolTrain)->Args({5500, 16})->Args({1700, 64})->Unit(benchmark::kMicrosecond);
 
 void BM_RulebookSubmanifold(benchmark::State& state) {
   const ActiveSetPtr proto = gate_like_sites(191, 255, 10000, 1);

@@ -38,10 +38,12 @@ Tensor SparseMaxPool3x3s2::forward(const Tensor& input, const RunOptions& run) {
         if (run.record) {
           int32_t* arg_row = argmax.data() + Eigen::Index{o} * channels;
           for (Eigen::Index c = 0; c < channels; ++c) {
-            if (in_row[c] > out_row[c]) {
-              out_row[c] = in_row[c];
-              arg_row[c] = i;
-            }
+            // Without a branch (which input wins is data-dependent: a branch mispredicts): the
+            // argmax by a bit mask, the maximum as "v > m ? v : m" (one maxss).
+            const float v = in_row[c], m = out_row[c];
+            const int32_t wins = -static_cast<int32_t>(v > m);
+            out_row[c] = v > m ? v : m;
+            arg_row[c] = (i & wins) | (arg_row[c] & ~wins);
           }
         } else {
           for (Eigen::Index c = 0; c < channels; ++c) out_row[c] = in_row[c] > out_row[c] ? in_row[c] : out_row[c];
