@@ -3,8 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <string>
+
 #include "dense_reference.hpp"
 #include "evrace/nn/batch_norm_relu.hpp"
+#include "evrace/nn/kernels.hpp"
 #include "nn_test_util.hpp"
 
 namespace evrace::nn {
@@ -150,6 +154,57 @@ TEST(BatchNormReLU, GivenDenseVectors_WhenTraining_ThenNormalisesOverSamples) {
   EXPECT_EQ(y.values(0, 0), 0.0F);
   EXPECT_NEAR(y.values(3, 0), 1.5 / std::sqrt(1.25 + 1e-4), 1e-6);
   EXPECT_NEAR(y.values(3, 1), 15.0 / std::sqrt(125.0 + 1e-4), 1e-6);
+}
+
+// Forward output, input gradient and parameter gradients under one kernel set.
+struct BnResults {
+  Matrix y, gx, gamma_grad, beta_grad;
+};
+BnResults run_bn(int channels, bool training, KernelSet set) {
+  const KernelSet saved = active_kernel_set();
+  set_kernel_set(set);
+  Random rng(static_cast<uint64_t>(channels) * 10 + (training ? 1 : 0));
+  const Tensor x = random_sparse(rng, 2, 13, 17, channels, 0.5);
+  BatchNormReLU bn(channels);
+  randomise(bn, rng);
+  RunOptions run;
+  run.training = training;
+  run.record = true;
+  BnResults out;
+  const Tensor y = bn.forward(x, run);
+  const Tensor g = make_sparse(y.sites, random_matrix(rng, y.sites->size(), channels));
+  out.gx = bn.backward(g, run).values;
+  out.y = y.values;
+  const std::vector<Parameter> params = bn.parameters();
+  out.gamma_grad = *params[0].grad;
+  out.beta_grad = *params[1].grad;
+  set_kernel_set(saved);
+  return out;
+}
+
+bool same_bits(const Matrix& a, const Matrix& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(float) * static_cast<size_t>(a.size())) == 0;
+}
+
+TEST(BatchNormReLU, GivenEveryKernelSet_WhenForwardAndBackward_ThenBitIdentical) {
+  // The statistics and backward loops run 2 channels per vector in the portable set and 4 in the
+  // vector sets, with scalar tails: 1, 7 and 16 channels take different splits of the same sums.
+  for (const int channels : {1, 7, 16}) {
+    for (const bool training : {true, false}) {
+      const BnResults want = run_bn(channels, training, KernelSet::kPortable);
+      for (const KernelSet set : {KernelSet::kAvx2, KernelSet::kAvx512}) {
+        if (!kernel_set_supported(set)) continue;
+        const BnResults got = run_bn(channels, training, set);
+        const std::string what = std::to_string(channels) + " channels, " +
+                                 (training ? "training, " : "eval, ") + kernel_set_name(set);
+        EXPECT_TRUE(same_bits(want.y, got.y)) << what;
+        EXPECT_TRUE(same_bits(want.gx, got.gx)) << what;
+        EXPECT_TRUE(same_bits(want.gamma_grad, got.gamma_grad)) << what;
+        EXPECT_TRUE(same_bits(want.beta_grad, got.beta_grad)) << what;
+      }
+    }
+  }
 }
 
 }  // namespace

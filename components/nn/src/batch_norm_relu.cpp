@@ -3,23 +3,12 @@
 
 #include "evrace/nn/batch_norm_relu.hpp"
 
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <stdexcept>
 
+#include "batch_norm_kernels.hpp"
+
 namespace evrace::nn {
-
-namespace {
-
-// The gradient after the ReLU: zero (+0) where the output was clipped. A bit mask rather than a
-// ?: so that it compiles without a branch (the mask is random: a branch mispredicts half the time).
-inline float relu_gradient(float grad, float output) {
-  const uint32_t keep = output > 0.0F ? 0xffffffffU : 0U;
-  return std::bit_cast<float>(std::bit_cast<uint32_t>(grad) & keep);
-}
-
-}  // namespace
 
 BatchNormReLU::BatchNormReLU(int32_t channels, std::string name)
     : channels_(channels), name_(std::move(name)) {
@@ -61,18 +50,11 @@ Tensor BatchNormReLU::forward(const Tensor& input, const RunOptions& run) {
   Eigen::RowVectorXf inv_std(channels_);
   const bool batch_statistics = run.training && n > 0;
   if (batch_statistics) {
+    // sum: the mean (batch_norm_kernels.hpp, channel vectors, serial over the rows in double).
     std::vector<double> sum(static_cast<size_t>(channels_), 0.0);
-    for (Eigen::Index r = 0; r < n; ++r) {
-      for (int32_t c = 0; c < channels_; ++c) sum[c] += input.values(r, c);
-    }
     std::vector<double> squares(static_cast<size_t>(channels_), 0.0);
-    for (int32_t c = 0; c < channels_; ++c) sum[c] /= static_cast<double>(n);
-    for (Eigen::Index r = 0; r < n; ++r) {
-      for (int32_t c = 0; c < channels_; ++c) {
-        const double d = input.values(r, c) - sum[c];
-        squares[c] += d * d;
-      }
-    }
+    detail::batch_norm_moments(input.values.data(), static_cast<size_t>(n),
+                               static_cast<size_t>(channels_), sum.data(), squares.data());
     for (int32_t c = 0; c < channels_; ++c) {
       const double biased = squares[c] / static_cast<double>(n);
       const double unbiased = n > 1 ? squares[c] / static_cast<double>(n - 1) : biased;
@@ -123,24 +105,16 @@ Tensor BatchNormReLU::backward(const Tensor& grad_output, const RunOptions& /*ru
   require_same_shape(grad_output, saved.output, name_);
   const Eigen::Index n = grad_output.values.rows();
   const auto C = static_cast<size_t>(channels_);
-  // Flat row-major loops over plain pointers (the compiler vectorises them over the channels);
-  // each sum still runs serially in row order, in double, so the results do not change.
-  const float* __restrict go = grad_output.values.data();
-  const float* __restrict y = saved.output.values.data();
-  const float* __restrict xh = saved.normalised.data();
+  // The sums and the input gradient in channel vectors (batch_norm_kernels.hpp): the same bits
+  // as scalar loops, every sum serial in row order, in double.
+  const detail::BatchNormBackward block{grad_output.values.data(), saved.output.values.data(),
+                                        saved.normalised.data(), static_cast<size_t>(n), C};
   std::vector<double> sums(2 * C, 0.0);
-  double* __restrict sum_g = sums.data();
-  double* __restrict sum_g_xhat = sums.data() + C;
-  for (Eigen::Index r = 0; r < n; ++r) {
-    const size_t row = static_cast<size_t>(r) * C;
-    for (size_t c = 0; c < C; ++c) {
-      const float g = relu_gradient(go[row + c], y[row + c]);
-      sum_g[c] += g;
-      sum_g_xhat[c] += static_cast<double>(g) * xh[row + c];
-    }
-  }
+  double* sum_g = sums.data();
+  double* sum_g_xhat = sums.data() + C;
+  detail::batch_norm_sums(block, sum_g, sum_g_xhat);
   std::vector<double> scales(C);
-  double* __restrict scale = scales.data();
+  double* scale = scales.data();
   for (size_t c = 0; c < C; ++c) {
     beta_grad_(0, static_cast<Eigen::Index>(c)) += static_cast<float>(sum_g[c]);
     gamma_grad_(0, static_cast<Eigen::Index>(c)) += static_cast<float>(sum_g_xhat[c]);
@@ -153,25 +127,8 @@ Tensor BatchNormReLU::backward(const Tensor& grad_output, const RunOptions& /*ru
   grad_in.rows = saved.output.rows;
   grad_in.cols = saved.output.cols;
   grad_in.values.resize(n, saved.output.values.cols());
-  float* __restrict gi = grad_in.values.data();
-  const auto dn = static_cast<double>(n);
-  for (Eigen::Index r = 0; r < n; ++r) {
-    const size_t row = static_cast<size_t>(r) * C;
-    if (saved.batch_statistics) {
-      // The batch mean and variance depend on every row: subtract their share.
-      for (size_t c = 0; c < C; ++c) {
-        const float g = relu_gradient(go[row + c], y[row + c]);
-        const double d = static_cast<double>(g) -
-                         (sum_g[c] + static_cast<double>(xh[row + c]) * sum_g_xhat[c]) / dn;
-        gi[row + c] = static_cast<float>(scale[c] * d);
-      }
-    } else {
-      for (size_t c = 0; c < C; ++c) {
-        const float g = relu_gradient(go[row + c], y[row + c]);
-        gi[row + c] = static_cast<float>(scale[c] * static_cast<double>(g));
-      }
-    }
-  }
+  float* gi = grad_in.values.data();
+  detail::batch_norm_grad_input(block, saved.batch_statistics, sum_g, sum_g_xhat, scale, gi);
   return grad_in;
 }
 
