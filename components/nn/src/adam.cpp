@@ -59,6 +59,9 @@ void Adam::zero_grad() {
 
 void Adam::save(std::ostream& out) const {
   std::vector<uint8_t> buf;
+  size_t values = 0;
+  for (const Eigen::MatrixXd& m : m_) values += 2 * static_cast<size_t>(m.size());
+  buf.reserve(64 + values * sizeof(double) + parameters_.size() * 96);  // one allocation
   binio::put_bytes(buf, kMagic, sizeof kMagic);
   binio::put<uint32_t>(buf, kVersion);
   binio::put<int64_t>(buf, steps_);
@@ -67,10 +70,12 @@ void Adam::save(std::ostream& out) const {
     binio::put_string(buf, parameters_[k].name);
     binio::put<int64_t>(buf, m_[k].rows());
     binio::put<int64_t>(buf, m_[k].cols());
-    // Row-major order, like the parameters.
-    for (const Eigen::MatrixXd* s : {&m_[k], &v_[k]})
-      for (Eigen::Index r = 0; r < s->rows(); ++r)
-        for (Eigen::Index c = 0; c < s->cols(); ++c) binio::put<double>(buf, (*s)(r, c));
+    // Row-major order, like the parameters (one block copy per moment: the same bytes as
+    // putting each double in turn, binio's native little-endian layout).
+    for (const Eigen::MatrixXd* s : {&m_[k], &v_[k]}) {
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = *s;
+      binio::put_bytes(buf, rows.data(), static_cast<size_t>(rows.size()) * sizeof(double));
+    }
   }
   out.write(reinterpret_cast<const char*>(buf.data()), static_cast<std::streamsize>(buf.size()));
   if (!out) throw std::runtime_error("adam: writing the optimiser state failed");
