@@ -1,16 +1,16 @@
 #!/bin/bash
 # The recipe behind models/gate_detector.evnn (docs/MODEL.md): simulate the data sets, train the
-# paper's three stages (the third continued for 400 more updates) and the two real-data-only
+# paper's three stages (the third continued for 600 more updates) and the two real-data-only
 # baselines, evaluate the four variants.
 #
 # Usage: bash tools/train_recipe.sh OUT_DIR [SCALE]
 #   OUT_DIR  work folder (data sets, runs, logs, tables); about 12 GB at SCALE 1
-#   SCALE    multiplies every stage's window count and step schedule (default 1: about 3 h 30 min on 2 cores, plus 10 min of datagen)
+#   SCALE    multiplies every stage's window count and step schedule (default 1: about 3 h on 2 cores, plus 10 min of datagen)
 #
 # The two chains (transfer: sim-vgg -> real-vgg -> rnn-transfer; baselines: real-only-vgg ->
 # real-only-rnn) run side by side with one engine thread each: on this 2-core machine that gives
 # about twice the throughput of one chain at two threads. Same seeds and thread counts give the
-# same models bit for bit.
+# same models bit for bit (thread counts do not change them).
 set -euo pipefail
 
 out=${1:?usage: bash tools/train_recipe.sh OUT_DIR [SCALE]}
@@ -64,16 +64,25 @@ transfer_chain() {
   train s3_rnn_transfer --stage rnn-transfer --data real --init runs/s2_real_vgg --windows "$(windows 60000)" \
     --lr 3e-4 --warmup "$(windows 20)" --lr-step "$(windows 140)" --lr-gamma 0.3 --fp16
   evaluate s3_rnn_transfer 1
-  # Stage 3 continued (the shipped model): 200 more recurrent updates, lanes in another order.
+  # Stage 3 continued: 200 more recurrent updates, lanes in another order.
   # The real-only-rnn stage is the one that takes a recurrent --init.
-  train s4_rnn_continued --stage real-only-rnn --data real --init runs/s3_rnn_transfer \
+  THREADS=2 train s4_rnn_continued --stage real-only-rnn --data real --init runs/s3_rnn_transfer \
     --windows "$(windows 60000)" --lr 2e-4 --warmup "$(windows 5)" --lr-step "$(windows 120)" \
     --lr-gamma 0.3 --seed 2 --fp16
-  evaluate s4_rnn_continued 1
-  # And once more (the shipped model), alone on the machine by then: two engine threads.
+  evaluate s4_rnn_continued 2
+  # And once more. The continued blocks run alone (chain 2 is done by then): two engine threads
+  # (training gives the same bits at any thread count).
   THREADS=2 train s5_rnn_continued2 --stage real-only-rnn --data real --init runs/s4_rnn_continued \
     --windows "$(windows 60000)" --lr 2e-4 --warmup "$(windows 5)" --lr-step "$(windows 120)" \
     --lr-gamma 0.3 --seed 3 --fp16
+  evaluate s5_rnn_continued2 2
+  # A third time at half the learning rate (the shipped model), chosen over s5 on the real-like
+  # validation split (eval_val_*.json), not on the test set.
+  THREADS=2 train s6_rnn_continued3 --stage real-only-rnn --data real --init runs/s5_rnn_continued2 \
+    --windows "$(windows 60000)" --lr 1e-4 --warmup "$(windows 5)" --lr-step "$(windows 140)" \
+    --lr-gamma 0.3 --seed 4 --fp16
+  validate s5_rnn_continued2
+  validate s6_rnn_continued3
 }
 baseline_chain() {
   train r_vgg --stage real-only-vgg --data real --windows "$(windows 30000)" --lr 1e-4 --warmup 100 \
@@ -94,13 +103,22 @@ evaluate() {  # run name, engine threads
   stamp "eval $name end"
 }
 
+# AP on the real-like validation split (recordings of the training set's seed, never trained on):
+# what chooses between the continued blocks, so that the test set only reports.
+validate() {  # run name
+  local name=$1
+  if [ -f "eval_val_$name.json" ]; then return; fi
+  "$evrace" eval --data real/val --threads 2 --no-progress --per-recording \
+    --model "runs/$name/model.evnn" --json "eval_val_$name.json" > "eval_val_$name.txt" 2>&1
+}
+
 transfer_chain &
 a=$!
 baseline_chain &
 b=$!
 wait $a
 wait $b
-evaluate s5_rnn_continued2 2 &
+evaluate s6_rnn_continued3 2 &
 a=$!
 evaluate r_rnn 1 &
 b=$!
@@ -108,4 +126,4 @@ wait $a
 wait $b
 cat eval_*.txt
 stamp done
-echo "train_recipe: the shipped model is $out/runs/s5_rnn_continued2/model.evnn"
+echo "train_recipe: the shipped model is $out/runs/s6_rnn_continued3/model.evnn"
