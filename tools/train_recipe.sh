@@ -92,25 +92,22 @@ baseline_chain() {
     --output-init-std 0.01 --lr-step "$(windows 70)" --lr-gamma 0.3 --fp16
 }
 
+# One evaluation report per model: PREFIX_NAME.{json,txt} (skipped when the JSON exists).
+report() {  # prefix, data folder, run name, engine threads, more evrace eval arguments...
+  local prefix=$1 data=$2 name=$3 threads=$4
+  shift 4
+  if [ -f "${prefix}_$name.json" ]; then return; fi
+  stamp "$prefix $name start"
+  "$evrace" eval --data "$data" --threads "$threads" --no-progress --per-recording \
+    --model "runs/$name/model.evnn" --json "${prefix}_$name.json" "$@" > "${prefix}_$name.txt" 2>&1
+  stamp "$prefix $name end"
+}
 # AP on the held-out test set (SPEC.md section 7), one report per model, so that a model is
 # evaluated as soon as it exists and the other chain keeps the second core busy.
-evaluate() {  # run name, engine threads
-  local name=$1 threads=$2
-  if [ -f "eval_$name.json" ]; then return; fi
-  stamp "eval $name start"
-  "$evrace" eval --data realtest/test --threads "$threads" --no-progress --per-recording \
-    --model "runs/$name/model.evnn" --json "eval_$name.json" --pr-png "pr_$name.png" > "eval_$name.txt" 2>&1
-  stamp "eval $name end"
-}
-
+evaluate() { report eval realtest/test "$1" "$2" --pr-png "pr_$1.png"; }  # run name, engine threads
 # AP on the real-like validation split (recordings of the training set's seed, never trained on):
 # what chooses between the continued blocks, so that the test set only reports.
-validate() {  # run name
-  local name=$1
-  if [ -f "eval_val_$name.json" ]; then return; fi
-  "$evrace" eval --data real/val --threads 2 --no-progress --per-recording \
-    --model "runs/$name/model.evnn" --json "eval_val_$name.json" > "eval_val_$name.txt" 2>&1
-}
+validate() { report eval_val real/val "$1" 2; }  # run name
 
 transfer_chain &
 a=$!

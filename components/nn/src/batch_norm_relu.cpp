@@ -121,14 +121,9 @@ Tensor BatchNormReLU::backward(const Tensor& grad_output, const RunOptions& /*ru
     scale[c] = static_cast<double>(gamma_(0, static_cast<Eigen::Index>(c))) *
                saved.inv_std[static_cast<Eigen::Index>(c)];
   }
-  Tensor grad_in;
-  grad_in.sites = saved.output.sites;
-  grad_in.channels = saved.output.channels;
-  grad_in.rows = saved.output.rows;
-  grad_in.cols = saved.output.cols;
-  grad_in.values.resize(n, saved.output.values.cols());
-  float* gi = grad_in.values.data();
-  detail::batch_norm_grad_input(block, saved.batch_statistics, sum_g, sum_g_xhat, scale, gi);
+  Tensor grad_in = empty_like(saved.output);  // the kernel writes every value
+  detail::batch_norm_grad_input(block, saved.batch_statistics, sum_g, sum_g_xhat, scale,
+                                grad_in.values.data());
   return grad_in;
 }
 

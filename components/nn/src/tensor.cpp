@@ -55,13 +55,19 @@ Tensor make_dense(Matrix values, int32_t channels, int32_t rows, int32_t cols) {
   return t;
 }
 
+Tensor empty_like(const Tensor& t) {
+  Tensor e;
+  e.sites = t.sites;
+  e.values.resize(t.values.rows(), t.values.cols());
+  e.channels = t.channels;
+  e.rows = t.rows;
+  e.cols = t.cols;
+  return e;
+}
+
 Tensor zeros_like(const Tensor& t) {
-  Tensor z;
-  z.sites = t.sites;
-  z.values = Matrix::Zero(t.values.rows(), t.values.cols());
-  z.channels = t.channels;
-  z.rows = t.rows;
-  z.cols = t.cols;
+  Tensor z = empty_like(t);
+  z.values.setZero();
   return z;
 }
 

@@ -34,6 +34,8 @@ Tensor make_dense(Matrix values, int32_t channels, int32_t rows, int32_t cols);
 
 // A tensor of the same layout, shape and active set, filled with zeros.
 Tensor zeros_like(const Tensor& t);
+// The same, values left uninitialised (for a kernel that writes every value).
+Tensor empty_like(const Tensor& t);
 
 // Throws std::invalid_argument "<layer>: <what>" if t is not sparse with `channels` channels
 // (channels < 0: any).
