@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <fmt/core.h>
@@ -77,6 +78,8 @@ class TrainBar {
   void finish() {
     if (enabled_ && width_ > 0) std::fprintf(stderr, "\n");
   }
+  // Rates and ETA from now on (after the backbone features of a frozen run are computed).
+  void restart() { start_ = std::chrono::steady_clock::now(); }
 
  private:
   std::string stage_;
@@ -119,13 +122,28 @@ void run(const TrainCli& c) {
   nn::tune_allocator_for_inference();
 
   TrainBar bar(c.stage, progress_mode(c.progress, c.no_progress));
+  std::optional<ProgressBar> caching;
+  o.caching_progress = [&](uint64_t done, uint64_t total) {
+    if (!caching) caching.emplace("backbone features", total, ProgressBar::Unit::Items,
+                                  progress_mode(c.progress, c.no_progress), stderr, "windows");
+    caching->update(done);
+    if (done == total) {
+      caching->finish();
+      bar.restart();
+    }
+  };
   const auto t0 = std::chrono::steady_clock::now();
   const tr::TrainResult r = run_training(o, [&](const tr::TrainProgress& p) { bar.update(p); });
   bar.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int64_t windows = r.losses.empty() ? 0 : r.losses.back().windows;
+  if (r.feature_windows > 0) {
+    fmt::print("frozen backbone: features of {} windows ({:.0f} MB) computed once in {:.1f} s\n", r.feature_windows,
+               static_cast<double>(r.feature_bytes) / 1e6, r.feature_seconds);
+  }
   fmt::print("{} ({}): {} of {} updates, {} windows, {:.1f} s", c.stage, r.architecture, r.updates, r.updates_total,
-             windows, seconds);
+             windows, seconds - r.feature_seconds);
+  if (r.feature_windows > 0) fmt::print(" after the features");
   if (!r.losses.empty()) fmt::print(", loss {:.4f} -> {:.4f}", r.losses.front().total, r.losses.back().total);
   fmt::print("\n");
   if (!r.validation.empty()) {
@@ -161,7 +179,9 @@ void register_train(CLI::App& app) {
   cmd->add_option("--data", c->data, "Data set folder (train/ and optional val/ splits, or a flat folder)")->required();
   cmd->add_option("--out", c->out, "Run folder: checkpoint/, model.evnn, loss.csv, loss.png, val.csv")->required();
   cmd->add_option("--init", c->init, "Start from this model file / run folder / checkpoint folder (real-vgg, rnn-transfer)");
-  cmd->add_flag("--freeze-backbone", c->freeze_backbone, "Recurrent stages: train only the GRU and the head");
+  cmd->add_flag("--freeze-backbone", c->freeze_backbone,
+                "Recurrent stages: train only the GRU and the head; the backbone runs once per window (eval mode) "
+                "and its features stay in memory, so every epoch costs only the GRU and the head");
   cmd->add_option("--windows", c->windows, "Windows to train on, over all lanes (overrides --epochs)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--epochs", c->epochs, "Epochs over the training split (default 1)");
   cmd->add_option("--lr", c->lr, "Adam learning rate (default 1e-4)");

@@ -4,6 +4,7 @@
 add_library(evrace_train STATIC
   src/dataset.cpp
   src/recording_windows.cpp
+  src/feature_cache.cpp
   src/lane_streamer.cpp
   src/detector_model.cpp
   src/average_precision.cpp

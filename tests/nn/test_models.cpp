@@ -161,6 +161,58 @@ TEST(Models, GivenSameSeedAndInput_WhenRunOnOneAndTwoThreads_ThenBitIdenticalOut
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "tensor " << i;
 }
 
+// A frozen backbone's features fed to forward_features() give the step forward() gives from the
+// window, and backward() from those steps stops at the features: the GRU and head gradients are
+// the full path's, the backbone gets none, and the returned gradient is the features' own.
+TEST(Models, GivenBackboneFeatures_WhenForwardFeaturesAndBackward_ThenTheFullPathsGruAndHeadGradients) {
+  Random rng(303);
+  const Tensor x1 = testing::random_sparse(rng, 2, 63, 95, 2, 0.1);
+  const Tensor x2 = testing::random_sparse(rng, 2, 63, 95, 2, 0.1);
+  RunOptions eval;
+  RunOptions record;
+  record.record = true;  // eval-mode batch norm (a frozen backbone), steps saved for backward
+  const auto ones = [](const Tensor& o) {
+    return make_dense(Matrix::Ones(o.values.rows(), o.values.cols()), o.channels, 1, 1);
+  };
+  RecurrentDetector full(tiny_config());
+  full.initialize(8);
+  RecurrentState s_full;
+  const std::vector<Tensor> out_full{full.forward(x1, s_full, record), full.forward(x2, s_full, record)};
+  full.backward({ones(out_full[0]), ones(out_full[1])}, record);
+
+  RecurrentDetector cut(tiny_config());
+  cut.initialize(8);
+  const Tensor f1 = cut.backbone().forward(x1, eval);
+  const Tensor f2 = cut.backbone().forward(x2, eval);
+  RecurrentState s_cut;
+  const std::vector<Tensor> out_cut{cut.forward_features(f1, s_cut, record), cut.forward_features(f2, s_cut, record)};
+  EXPECT_EQ(out_cut[1].values, out_full[1].values);
+  const std::vector<Tensor> grad_features = cut.backward({ones(out_cut[0]), ones(out_cut[1])}, record);
+  ASSERT_EQ(grad_features.size(), 2U);
+  EXPECT_EQ(grad_features[1].sites, f2.sites);
+  EXPECT_EQ(grad_features[1].values.cols(), tiny_config().reduce_channels);
+  EXPECT_GT(grad_features[1].values.cwiseAbs().maxCoeff(), 0.0F);
+
+  std::vector<Parameter> a = full.parameters();
+  std::vector<Parameter> b = cut.parameters();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    const bool backbone = a[i].name.rfind("block", 0) == 0 || a[i].name.rfind("reduce", 0) == 0;
+    if (backbone) {
+      EXPECT_GT(a[i].grad->cwiseAbs().maxCoeff(), 0.0F) << a[i].name;
+      EXPECT_EQ(b[i].grad->cwiseAbs().maxCoeff(), 0.0F) << b[i].name;
+    } else {
+      EXPECT_EQ(*a[i].grad, *b[i].grad) << a[i].name;
+    }
+  }
+  // Features of the wrong width, and the two kinds of steps in one recording, are errors.
+  RecurrentState s_bad;
+  EXPECT_THROW(cut.forward_features(x1, s_bad, eval), std::invalid_argument);
+  cut.forward_features(f1, s_bad, record);
+  EXPECT_THROW(cut.forward(x1, s_bad, record), std::logic_error);
+  cut.clear_saved();
+}
+
 TEST(Models, GivenDenseVggTiny_WhenForwardAndBackward_ThenShapesAndNonZeroGradients) {
   ModelConfig c = tiny_config();
   c.reduce_channels = 8;

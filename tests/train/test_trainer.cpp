@@ -217,6 +217,66 @@ TEST_F(TrainerFixture, GivenTheStages_WhenChained_ThenWeightsCarryOverAndAFrozen
   EXPECT_FALSE(find(before.model(), "head.fc2.weight") == find(after.model(), "head.fc2.weight"));
 }
 
+// --freeze-backbone: the backbone (weights and batch-norm statistics) stays as it was, the
+// features are computed once per window with progress, and a stopped run resumes exactly (the
+// cache is rebuilt from single windows, so it holds the same bits).
+TEST_F(TrainerFixture, GivenAFrozenBackbone_WhenTrainedAndResumed_ThenTheBackboneStaysAndResumeIsExact) {
+  TrainOptions src = tiny(Stage::kRealOnlyRnn, "frozen_src");
+  src.windows = 6;
+  run_training(src);
+  auto frozen = [&](const std::string& run) {
+    TrainOptions o = tiny(Stage::kRealOnlyRnn, run);
+    o.init = src.out;
+    o.freeze_backbone = true;
+    return o;
+  };
+  TrainOptions full = frozen("frozen_full");
+  uint64_t calls = 0;
+  uint64_t last_done = 0;
+  uint64_t last_total = 0;
+  full.caching_progress = [&](uint64_t done, uint64_t total) {
+    ++calls;
+    last_done = done;
+    last_total = total;
+  };
+  const TrainResult r = run_training(full);
+  EXPECT_TRUE(r.finished);
+  EXPECT_EQ(last_total, 12U);  // 4 training recordings x 3 windows
+  EXPECT_EQ(last_done, last_total);
+  EXPECT_EQ(calls, 4U);  // one chunk per recording
+
+  DetectorModel before = DetectorModel::load(src.out / "model.evnn");
+  DetectorModel after = DetectorModel::load(full.out / "model.evnn");
+  const auto pa = before.model().parameters();
+  const auto pb = after.model().parameters();
+  int backbone = 0;
+  int moved = 0;
+  for (size_t k = 0; k < pa.size(); ++k) {
+    const bool in_backbone = pa[k].name.rfind("block", 0) == 0 || pa[k].name.rfind("reduce.", 0) == 0;
+    if (in_backbone) {
+      ++backbone;
+      EXPECT_EQ(*pa[k].value, *pb[k].value) << pa[k].name;
+    } else if (*pa[k].value != *pb[k].value) {
+      ++moved;
+    }
+  }
+  EXPECT_GT(backbone, 0);
+  EXPECT_GT(moved, 0);  // the GRU and the head did train
+  const auto ba = before.model().buffers();
+  const auto bb = after.model().buffers();
+  ASSERT_EQ(ba.size(), bb.size());
+  for (size_t k = 0; k < ba.size(); ++k) EXPECT_EQ(*ba[k].value, *bb[k].value) << ba[k].name;
+
+  TrainOptions part = frozen("frozen_part");
+  part.stop_after_updates = 2;
+  EXPECT_FALSE(run_training(part).finished);
+  part.stop_after_updates = 0;
+  part.resume = true;
+  EXPECT_TRUE(run_training(part).finished);
+  EXPECT_EQ(slurp(full.out / "loss.csv"), slurp(part.out / "loss.csv"));
+  EXPECT_EQ(slurp(full.out / "model.evnn"), slurp(part.out / "model.evnn"));
+}
+
 TEST_F(TrainerFixture, GivenAFolderWithoutRecordings_WhenTrained_ThenTheErrorNamesIt) {
   TrainOptions o = tiny(Stage::kSimVgg, "empty_data");
   o.data = testing::fresh_temp_dir("empty_data_in");

@@ -238,13 +238,26 @@ Tensor RecurrentDetector::forward(const Tensor& input, RecurrentState& state, co
                                 std::to_string(input.cols) + ", model plane " +
                                 std::to_string(config_.rows) + " x " + std::to_string(config_.cols));
   }
-  const Tensor x = backbone_.forward(input, run);
-  if (!state.empty() && (state.h.sites->batch_size() != input.sites->batch_size() ||
-                         state.h.rows != x.rows || state.h.cols != x.cols)) {
+  return gru_and_head(backbone_.forward(input, run), state, run, true);
+}
+
+Tensor RecurrentDetector::forward_features(const Tensor& features, RecurrentState& state, const RunOptions& run) {
+  require_sparse(features, config_.reduce_channels, "recurrent_detector (backbone features)");
+  if (features.rows != config_.grid_rows() || features.cols != config_.grid_cols()) {
+    throw std::invalid_argument("recurrent_detector: backbone features on " + std::to_string(features.rows) + " x " +
+                                std::to_string(features.cols) + ", model grid " + std::to_string(config_.grid_rows()) +
+                                " x " + std::to_string(config_.grid_cols()));
+  }
+  return gru_and_head(features, state, run, false);
+}
+
+Tensor RecurrentDetector::gru_and_head(const Tensor& x, RecurrentState& state, const RunOptions& run,
+                                       bool through_backbone) {
+  const int32_t lanes = x.sites->batch_size();
+  if (!state.empty() && (state.h.sites->batch_size() != lanes || state.h.rows != x.rows || state.h.cols != x.cols)) {
     throw std::invalid_argument("recurrent_detector: state has " + std::to_string(state.h.sites->batch_size()) +
                                 " lanes on " + std::to_string(state.h.rows) + " x " +
-                                std::to_string(state.h.cols) + ", input has " +
-                                std::to_string(input.sites->batch_size()) + " lanes");
+                                std::to_string(state.h.cols) + ", input has " + std::to_string(lanes) + " lanes");
   }
   const Tensor h = state.empty() ? gru_.zero_state(x) : state.h;
   Tensor h_new;
@@ -252,7 +265,12 @@ Tensor RecurrentDetector::forward(const Tensor& input, RecurrentState& state, co
     const ProfileScope scope(run.profile, "gru");
     h_new = gru_.step(x, h, run);
   }
-  if (run.record) steps_.push_back({h.sites, h_new.sites});
+  if (run.record) {
+    if (!steps_.empty() && steps_.back().through_backbone != through_backbone) {
+      throw std::logic_error("recurrent_detector: forward() and forward_features() steps mixed in one recording");
+    }
+    steps_.push_back({h.sites, h_new.sites, through_backbone});
+  }
   Tensor out = head_.forward(h_new, run);
   state.h = std::move(h_new);
   return out;
@@ -273,7 +291,7 @@ std::vector<Tensor> RecurrentDetector::backward(const std::vector<Tensor>& grad_
       const ProfileScope scope(run.profile, "gru (backward)");
       g = gru_.backward(grad_h, run);
     }
-    grad_inputs[t] = backbone_.backward(g.x, run);
+    grad_inputs[t] = steps_[t].through_backbone ? backbone_.backward(g.x, run) : std::move(g.x);
     carried = std::move(g.h);
   }
   steps_.clear();

@@ -55,6 +55,16 @@ nn::Tensor DetectorModel::forward(const nn::Tensor& input, const std::vector<boo
   return rnn_->forward(input, state_, run);
 }
 
+nn::Tensor DetectorModel::forward_features(const nn::Tensor& features, const std::vector<bool>& starts,
+                                           const nn::RunOptions& run) {
+  if (!rnn_) throw std::logic_error("forward_features: only the recurrent detector has a separate backbone step");
+  if (!state_.empty() && state_.h.sites->batch_size() != features.batch_size()) state_.reset();
+  for (size_t l = 0; l < starts.size(); ++l) {
+    if (starts[l]) state_.reset_lane(static_cast<int32_t>(l));
+  }
+  return rnn_->forward_features(features, state_, run);
+}
+
 void DetectorModel::backward(const std::vector<nn::Tensor>& grad_outputs, const nn::RunOptions& run) {
   if (vgg_) {
     if (grad_outputs.size() != 1) throw std::logic_error("sparse_vgg backward: one step at a time");

@@ -1,7 +1,9 @@
 #include "evrace/train/trainer.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/core.h>
@@ -9,6 +11,7 @@
 #include "evrace/nn/model_file.hpp"
 #include "evrace/nn/random.hpp"
 #include "evrace/nn/yolo.hpp"
+#include "evrace/train/feature_cache.hpp"
 #include "evrace/viz/plot.hpp"
 
 namespace evrace::train {
@@ -220,8 +223,18 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
     if (!meta.validation.empty()) write_val_csv(o.out / "val.csv", meta.validation);
   };
 
+  // A frozen backbone is a fixed function of the window: its output is computed once per window.
+  std::optional<FeatureCache> cache;
+  double cache_seconds = 0.0;
+  if (info.recurrent && o.freeze_backbone) {
+    const auto t0 = std::chrono::steady_clock::now();
+    cache = FeatureCache::build(*model.rnn(), recordings, o.window, &pool, o.caching_progress);
+    cache_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
   LaneBatch batch;
   std::vector<nn::Tensor> grads;
+  std::vector<uint64_t> lane_windows(static_cast<size_t>(o.lanes));
   std::vector<std::vector<nn::Box>> truth(static_cast<size_t>(o.lanes));
   bool stopped = false;
   nn::Tensor last_input;
@@ -241,9 +254,17 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
         windows.push_back(&batch.windows[l].events);
         truth[l] = batch.windows[l].labels;
       }
-      const nn::Tensor x = make_batch_input(windows, batch.mappings);
-      if (meta.update + 1 == updates_total && s + 1 == steps_per_update) last_input = x;  // head check
-      nn::Tensor y = model.forward(x, batch.starts, run);
+      const bool last_step = meta.update + 1 == updates_total && s + 1 == steps_per_update;
+      nn::Tensor y;
+      if (cache) {
+        for (size_t l = 0; l < batch.windows.size(); ++l) lane_windows[l] = batch.windows[l].index;
+        y = model.forward_features(cache->gather(batch.recordings, lane_windows), batch.starts, run);
+        if (last_step) last_input = make_batch_input(windows, batch.mappings);  // head check
+      } else {
+        const nn::Tensor x = make_batch_input(windows, batch.mappings);
+        if (last_step) last_input = x;  // head check
+        y = model.forward(x, batch.starts, run);
+      }
       const nn::YoloLoss loss = nn::yolo_loss(y.values.cast<double>(), truth, geometry);
       y.values = (loss.gradient / static_cast<double>(steps_per_update)).cast<float>();
       if (model.recurrent()) {
@@ -298,6 +319,11 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   if (last_input.sites != nullptr) result.head = head_activity(model, last_input);
   result.config = config;
   result.architecture = arch;
+  if (cache) {
+    result.feature_windows = cache->windows();
+    result.feature_bytes = cache->bytes();
+    result.feature_seconds = cache_seconds;
+  }
   return result;
 }
 

@@ -145,10 +145,15 @@ class RecurrentDetector : public Model {
   // One window per lane; updates state.h to h' (same batch as the input; an empty state is
   // zero). With run.record the step is saved for backward (truncated BPTT over the recorded steps).
   Tensor forward(const Tensor& input, RecurrentState& state, const RunOptions& run);
+  // The same step from the backbone's output (what backbone().forward(input) gives: sparse,
+  // reduce_channels on the grid plane): the GRU and the head only. Training with a frozen
+  // backbone runs its backbone once per window and keeps the result (train::FeatureCache).
+  Tensor forward_features(const Tensor& features, RecurrentState& state, const RunOptions& run);
   // Back-propagates every recorded step, most recent first: grad_outputs[t] is the gradient of
   // the loss with respect to step t's output (in forward order). The gradient into the state
   // before the first recorded step is dropped (truncation). Returns the input gradients in
-  // forward order.
+  // forward order. Steps recorded by forward_features() stop at the features: their "input
+  // gradient" is the gradient of the features, and the backbone is not touched.
   std::vector<Tensor> backward(const std::vector<Tensor>& grad_outputs, const RunOptions& run);
   size_t recorded_steps() const { return steps_.size(); }
   std::vector<Parameter> parameters() override;
@@ -164,7 +169,9 @@ class RecurrentDetector : public Model {
   struct Step {
     ActiveSetPtr h_in;   // the state the step read (after any lane reset)
     ActiveSetPtr h_out;  // the state it produced
+    bool through_backbone = true;  // false: recorded by forward_features()
   };
+  Tensor gru_and_head(const Tensor& x, RecurrentState& state, const RunOptions& run, bool through_backbone);
   ModelConfig config_;
   Sequential backbone_;
   ConvGRU gru_;

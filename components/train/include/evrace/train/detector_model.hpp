@@ -36,6 +36,9 @@ class DetectorModel {
   // One step: one window per lane (batch index = lane); lanes flagged in `starts` get a zero
   // state first (recurrent only). Returns [lanes x outputs].
   nn::Tensor forward(const nn::Tensor& input, const std::vector<bool>& starts, const nn::RunOptions& run);
+  // The same step from the backbone's output of each lane's window (recurrent only; a frozen
+  // backbone's cached features, feature_cache.hpp): the GRU and the head.
+  nn::Tensor forward_features(const nn::Tensor& features, const std::vector<bool>& starts, const nn::RunOptions& run);
   // Backward through the recorded steps (VGG: exactly one recorded step per call).
   void backward(const std::vector<nn::Tensor>& grad_outputs, const nn::RunOptions& run);
 

@@ -28,7 +28,10 @@ struct TrainOptions {
   std::filesystem::path data;  // folder with train/ (and val/) splits, or a flat folder of recordings
   std::filesystem::path out;   // run folder (created)
   std::filesystem::path init;  // model file, run folder or checkpoint folder (stages that need it)
-  bool freeze_backbone = false;  // recurrent stages: train only the GRU and the head
+  // Recurrent stages: train only the GRU and the head. The backbone is then a fixed function of
+  // the window, run once per window in eval mode (running batch-norm statistics) and its output
+  // kept in memory (feature_cache.hpp): every later epoch costs only the GRU and the head.
+  bool freeze_backbone = false;
   int64_t windows = 0;           // total windows over all lanes; 0: use epochs
   double epochs = 1.0;
   double learning_rate = 1e-4;
@@ -58,6 +61,8 @@ struct TrainOptions {
   // Checked before every update: when it returns true the run stops with a checkpoint, as with
   // stop_after_updates (Ctrl-C in `evrace train`; --resume continues exactly).
   std::function<bool()> interrupted;
+  // With freeze_backbone: called as the backbone features are computed (windows done, total).
+  std::function<void(uint64_t, uint64_t)> caching_progress;
 };
 
 // The learning rate of update `update` (0-based): the warm-up ramp, then the step schedule.
@@ -82,6 +87,10 @@ struct TrainResult {
   HeadActivity head;      // on the last batch, after the last update (eval mode)
   nn::ModelConfig config;
   std::string architecture;
+  // With freeze_backbone: the feature cache built before the first update.
+  uint64_t feature_windows = 0;
+  uint64_t feature_bytes = 0;
+  double feature_seconds = 0.0;
 };
 
 // Throws std::runtime_error / std::invalid_argument with the file or option at fault (no
