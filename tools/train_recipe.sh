@@ -1,11 +1,11 @@
 #!/bin/bash
 # The recipe behind models/gate_detector.evnn (docs/MODEL.md): simulate the data sets, train the
-# paper's three stages (the third continued for 600 more updates) and the two real-data-only
-# baselines, evaluate the four variants.
+# paper's three stages (the third continued for 600 more updates, then 300 on the frozen backbone)
+# and the two real-data-only baselines, evaluate the four variants.
 #
 # Usage: bash tools/train_recipe.sh OUT_DIR [SCALE]
 #   OUT_DIR  work folder (data sets, runs, logs, tables); about 12 GB at SCALE 1
-#   SCALE    multiplies every stage's window count and step schedule (default 1: about 3 h on 2 cores, plus 10 min of datagen)
+#   SCALE    multiplies every stage's window count and step schedule (default 1: about 3 h 20 min on 2 cores, plus 10 min of datagen)
 #
 # The two chains (transfer: sim-vgg -> real-vgg -> rnn-transfer; baselines: real-only-vgg ->
 # real-only-rnn) run side by side with one engine thread each: on this 2-core machine that gives
@@ -76,13 +76,21 @@ transfer_chain() {
     --windows "$(windows 60000)" --lr 2e-4 --warmup "$(windows 5)" --lr-step "$(windows 120)" \
     --lr-gamma 0.3 --seed 3 --fp16
   evaluate s5_rnn_continued2 2
-  # A third time at half the learning rate (the shipped model), chosen over s5 on the real-like
-  # validation split (eval_val_*.json), not on the test set.
+  # A third time at half the learning rate, chosen over s5 on the real-like validation split
+  # (eval_val_*.json), not on the test set.
   THREADS=2 train s6_rnn_continued3 --stage real-only-rnn --data real --init runs/s5_rnn_continued2 \
     --windows "$(windows 60000)" --lr 1e-4 --warmup "$(windows 5)" --lr-step "$(windows 140)" \
     --lr-gamma 0.3 --seed 4 --fp16
+  evaluate s6_rnn_continued3 2
+  # Then the GRU and the head alone on the frozen backbone (the shipped model): its features are
+  # computed once per window, so 300 updates cost about a third of a 200-update block; chosen over
+  # s6 on the validation split.
+  THREADS=2 train s7_rnn_frozen --stage real-only-rnn --data real --init runs/s6_rnn_continued3 --freeze-backbone \
+    --windows "$(windows 90000)" --lr 1e-4 --warmup "$(windows 5)" --lr-step "$(windows 210)" \
+    --lr-gamma 0.3 --seed 5 --fp16
   validate s5_rnn_continued2
   validate s6_rnn_continued3
+  validate s7_rnn_frozen
 }
 baseline_chain() {
   train r_vgg --stage real-only-vgg --data real --windows "$(windows 30000)" --lr 1e-4 --warmup 100 \
@@ -90,6 +98,7 @@ baseline_chain() {
   evaluate r_vgg 1
   train r_rnn --stage real-only-rnn --data real --windows "$(windows 30000)" --lr 3e-4 --warmup "$(windows 20)" \
     --output-init-std 0.01 --lr-step "$(windows 70)" --lr-gamma 0.3 --fp16
+  evaluate r_rnn 1  # while chain 1 still trains stage 3
 }
 
 # One evaluation report per model: PREFIX_NAME.{json,txt} (skipped when the JSON exists).
@@ -115,12 +124,7 @@ baseline_chain &
 b=$!
 wait $a
 wait $b
-evaluate s6_rnn_continued3 2 &
-a=$!
-evaluate r_rnn 1 &
-b=$!
-wait $a
-wait $b
+evaluate s7_rnn_frozen 2
 cat eval_*.txt
 stamp done
-echo "train_recipe: the shipped model is $out/runs/s6_rnn_continued3/model.evnn"
+echo "train_recipe: the shipped model is $out/runs/s7_rnn_frozen/model.evnn"
