@@ -68,6 +68,20 @@ EVRACE_LANES_INLINE F floor(F a) {
   return t > a ? t - 1.0f : t;
 }
 
+#if defined(__x86_64__)
+// 8 lanes exist only inside the kernels marked target("avx2"), so there floor can be AVX's one
+// rounding instruction (mode 9: toward -inf, no precision exception) instead of two conversions,
+// a compare and a select. It is written as asm because GCC lets a helper built for the baseline
+// ISA call no AVX intrinsic, even one always inlined into an AVX2 function. The same values as
+// the generic floor for |a| < 2^31 (only the sign of a zero result may differ, which no caller
+// can see: each adds the floor to or subtracts it from a value before any compare).
+EVRACE_LANES_INLINE V<8>::F floor(V<8>::F a) {
+  V<8>::F r;
+  asm("vroundps $9, %1, %0" : "=x"(r) : "x"(a));
+  return r;
+}
+#endif
+
 // 1.0f where the mask is set, else 0.0f (the scalar static_cast<float>(bool)).
 template <class F, class I>
 EVRACE_LANES_INLINE F ones(I mask) {
