@@ -48,6 +48,16 @@ TEST(FeatureCache, GivenRecordings_WhenBuiltAndGathered_ThenEachLaneHoldsItsWind
               1e-5F * (1.0F + src.values.row(j).cwiseAbs().maxCoeff()))
         << "site " << i;
   }
+  // A limit below the features' largest size (6 windows x 35 grid sites x 16 channels) fails
+  // before any work, with the sizes and the option in the message.
+  try {
+    FeatureCache::build(*model.rnn(), recordings, wo, nullptr, {}, 100);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("6 windows"), std::string::npos) << what;
+    EXPECT_NE(what.find("--freeze-backbone"), std::string::npos) << what;
+  }
   // Built again: the same chunks, the same bits.
   const FeatureCache again = FeatureCache::build(*model.rnn(), recordings, wo, nullptr, {});
   EXPECT_EQ(again.gather({1, 0}, {2, 0}).values, batch.values);

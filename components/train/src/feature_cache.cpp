@@ -1,6 +1,8 @@
 #include "evrace/train/feature_cache.hpp"
 
+#include <fstream>
 #include <stdexcept>
+#include <string>
 
 #include <fmt/core.h>
 
@@ -8,15 +10,42 @@
 
 namespace evrace::train {
 
+namespace {
+
+// MemAvailable of /proc/meminfo in bytes; 0 where it cannot be read (no check then).
+uint64_t available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  uint64_t kib = 0;
+  std::string unit;
+  while (in >> key >> kib >> unit) {
+    if (key == "MemAvailable:") return kib * 1024;
+  }
+  return 0;
+}
+
+}  // namespace
+
 FeatureCache FeatureCache::build(nn::RecurrentDetector& model, const std::vector<Recording>& recordings,
                                  const WindowOptions& options, nn::ThreadPool* pool,
-                                 const std::function<void(uint64_t, uint64_t)>& progress) {
+                                 const std::function<void(uint64_t, uint64_t)>& progress, uint64_t limit_bytes) {
   FeatureCache cache;
   cache.rows_ = model.config().grid_rows();
   cache.cols_ = model.config().grid_cols();
   cache.channels_ = model.config().reduce_channels;
   uint64_t total = 0;
   for (const Recording& r : recordings) total += count_windows(r, options.window_events);
+  // A data set too large for memory fails here, in a second, not after minutes of features.
+  const uint64_t per_window = static_cast<uint64_t>(cache.rows_) * static_cast<uint64_t>(cache.cols_) *
+                              (sizeof(nn::Site) + sizeof(float) * static_cast<uint64_t>(cache.channels_));
+  const uint64_t limit = limit_bytes > 0 ? limit_bytes : available_memory_bytes();
+  if (limit > 0 && total * per_window > limit) {
+    throw std::runtime_error(fmt::format(
+        "--freeze-backbone: the backbone features of {} windows take up to {:.2f} GB, more than the {:.2f} GB {}; "
+        "train fewer recordings or without --freeze-backbone",
+        total, static_cast<double>(total * per_window) / 1e9, static_cast<double>(limit) / 1e9,
+        limit_bytes > 0 ? "allowed" : "of memory available"));
+  }
   nn::RunOptions run;  // eval mode: running batch-norm statistics, nothing recorded
   run.pool = pool;
   uint64_t done = 0;

@@ -26,10 +26,12 @@ class FeatureCache {
  public:
   // Runs model.backbone() in eval mode over every full window of every recording, `pool` threads
   // inside each chunk. progress(done, total) is called after each chunk (may be empty).
-  // Errors of the readers name the file (RecordingWindowReader).
+  // Errors of the readers name the file (RecordingWindowReader). Before any work, the largest
+  // size the features can take (every grid site active) is checked against `limit_bytes`
+  // (0: the memory the system reports available); std::runtime_error if it does not fit.
   static FeatureCache build(nn::RecurrentDetector& model, const std::vector<Recording>& recordings,
                             const WindowOptions& options, nn::ThreadPool* pool,
-                            const std::function<void(uint64_t, uint64_t)>& progress);
+                            const std::function<void(uint64_t, uint64_t)>& progress, uint64_t limit_bytes = 0);
 
   // One window per lane: recordings[l], window windows[l] -> sparse features, batch index = lane.
   // Throws std::out_of_range naming the recording and window if one was not cached.
