@@ -48,20 +48,21 @@ nn::YoloGeometry DetectorModel::geometry() const {
 
 nn::Tensor DetectorModel::forward(const nn::Tensor& input, const std::vector<bool>& starts, const nn::RunOptions& run) {
   if (vgg_) return vgg_->forward(input, run);
-  if (!state_.empty() && state_.h.sites->batch_size() != input.batch_size()) state_.reset();
+  prepare_state(input.batch_size(), starts);
+  return rnn_->forward(input, state_, run);
+}
+
+void DetectorModel::prepare_state(int32_t lanes, const std::vector<bool>& starts) {
+  if (!state_.empty() && state_.h.sites->batch_size() != lanes) state_.reset();
   for (size_t l = 0; l < starts.size(); ++l) {
     if (starts[l]) state_.reset_lane(static_cast<int32_t>(l));
   }
-  return rnn_->forward(input, state_, run);
 }
 
 nn::Tensor DetectorModel::forward_features(const nn::Tensor& features, const std::vector<bool>& starts,
                                            const nn::RunOptions& run) {
   if (!rnn_) throw std::logic_error("forward_features: only the recurrent detector has a separate backbone step");
-  if (!state_.empty() && state_.h.sites->batch_size() != features.batch_size()) state_.reset();
-  for (size_t l = 0; l < starts.size(); ++l) {
-    if (starts[l]) state_.reset_lane(static_cast<int32_t>(l));
-  }
+  prepare_state(features.batch_size(), starts);
   return rnn_->forward_features(features, state_, run);
 }
 

@@ -43,6 +43,9 @@ class DetectorModel {
   void backward(const std::vector<nn::Tensor>& grad_outputs, const nn::RunOptions& run);
 
  private:
+  // A state of another lane count is dropped; lanes flagged in `starts` get a zero state.
+  void prepare_state(int32_t lanes, const std::vector<bool>& starts);
+
   std::unique_ptr<nn::Model> model_;
   nn::SparseVgg* vgg_ = nullptr;
   nn::RecurrentDetector* rnn_ = nullptr;
