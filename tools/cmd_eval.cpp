@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "evrace/nn/allocator_tuning.hpp"
+#include "evrace/nn/models.hpp"
 #include "evrace/train/reports.hpp"
 #include "progress.hpp"
 
@@ -35,6 +36,7 @@ struct EvalCli {
   uint64_t max_windows = 0;
   int threads = 2;
   bool per_recording = false;
+  bool float_weights = false;
   bool progress = false;
   bool no_progress = false;
 };
@@ -51,7 +53,6 @@ void run(const EvalCli& c) {
   o.windows.mapping = c.mapping == "resize" ? events::PlaneMapping::Mode::NearestResize : events::PlaneMapping::Mode::Pad;
   o.max_windows_per_recording = c.max_windows;
   nn::tune_allocator_for_inference();
-  nn::ThreadPool pool(c.threads);
 
   uint64_t total = 0;
   for (const tr::Recording& r : recordings) {
@@ -60,13 +61,20 @@ void run(const EvalCli& c) {
   }
   std::vector<tr::EvalReport> reports;
   for (const std::string& path : c.models) {
-    tr::DetectorModel model = tr::DetectorModel::load(path);
     const std::string label = fs::path(path).parent_path().filename().string().empty()
                                   ? fs::path(path).filename().string()
                                   : fs::path(path).parent_path().filename().string() + "/" + fs::path(path).filename().string();
     ProgressBar bar(fmt::format("eval {}", label), total, ProgressBar::Unit::Items,
                     progress_mode(c.progress, c.no_progress), stderr, "windows");
-    reports.push_back(tr::evaluate(model, recordings, o, &pool, label, [&](uint64_t done) { bar.update(done); }));
+    // The numbers of the detector as it runs: its fully connected layers on half weights where
+    // the file's weights are halves (components/detector does the same after loading).
+    const auto load = [&] {
+      tr::DetectorModel m = tr::DetectorModel::load(path);
+      if (!c.float_weights) nn::use_half_weights(m.recurrent() ? m.rnn()->head() : m.vgg()->head());
+      return m;
+    };
+    reports.push_back(tr::evaluate_parallel(load, recordings, o, c.threads, label,
+                                            [&](uint64_t done) { bar.update(done); }));
     bar.finish();
   }
   fmt::print("{} recordings in {}, {}\n", recordings.size(), folder.string(),
@@ -105,8 +113,10 @@ void register_eval(CLI::App& app) {
   cmd->add_option("--mapping", c->mapping, "Sensor to network plane: pad (default) or resize")
       ->check(CLI::IsMember({"pad", "resize"}));
   cmd->add_option("--max-windows", c->max_windows, "At most N windows per recording (0: all)");
-  cmd->add_option("--threads", c->threads, "Engine threads (default 2)")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", c->threads, "Threads (default 2): recordings are scored side by side, each by its own copy of the model; the same results for any count")->check(CLI::PositiveNumber);
   cmd->add_flag("--per-recording", c->per_recording, "Also print AP/TP/FP per recording");
+  cmd->add_flag("--float-weights", c->float_weights,
+                "Fully connected layers on fp32 weights even where the file's are halves (the detector runs halves)");
   cmd->add_flag("--progress", c->progress, "Show the progress bar even when stderr is not a terminal");
   cmd->add_flag("--no-progress", c->no_progress, "Never show the progress bar");
   cmd->callback([c] { run(*c); });

@@ -3,9 +3,11 @@
 # paper's three stages (the third continued for 600 more updates, then 300 on the frozen backbone)
 # and the two real-data-only baselines, evaluate the four variants.
 #
-# Usage: bash tools/train_recipe.sh OUT_DIR [SCALE]
-#   OUT_DIR  work folder (data sets, runs, logs, tables); about 12 GB at SCALE 1
-#   SCALE    multiplies every stage's window count and step schedule (default 1: about 3 h 20 min on 2 cores, plus 10 min of datagen)
+# Usage: [ALL_EVALS=1] bash tools/train_recipe.sh OUT_DIR [SCALE]
+#   OUT_DIR    work folder (data sets, runs, logs, tables); about 12 GB at SCALE 1
+#   SCALE      multiplies every stage's window count and step schedule (default 1: about 3 h on
+#              2 cores, plus 4 min of datagen)
+#   ALL_EVALS  1: also the test-set AP of stage 3 and the continued blocks (about 11 min more)
 #
 # The two chains (transfer: sim-vgg -> real-vgg -> rnn-transfer; baselines: real-only-vgg ->
 # real-only-rnn) run side by side with one engine thread each: on this 2-core machine that gives
@@ -60,28 +62,27 @@ transfer_chain() {
     --output-init-std 0.01 --lr-step "$(windows 900)" --lr-gamma 0.3
   train s2_real_vgg --stage real-vgg --data real --init runs/s1_sim_vgg --windows "$(windows 15000)" \
     --lr 1e-4 --warmup 50 --lr-step "$(windows 700)" --lr-gamma 0.3
-  evaluate s2_real_vgg 1
+  # s2 is evaluated by the baseline chain, which is done first (this one is the longer).
   train s3_rnn_transfer --stage rnn-transfer --data real --init runs/s2_real_vgg --windows "$(windows 60000)" \
     --lr 3e-4 --warmup "$(windows 20)" --lr-step "$(windows 140)" --lr-gamma 0.3 --fp16
-  evaluate s3_rnn_transfer 1
   # Stage 3 continued: 200 more recurrent updates, lanes in another order.
   # The real-only-rnn stage is the one that takes a recurrent --init.
   THREADS=2 train s4_rnn_continued --stage real-only-rnn --data real --init runs/s3_rnn_transfer \
     --windows "$(windows 60000)" --lr 2e-4 --warmup "$(windows 5)" --lr-step "$(windows 120)" \
     --lr-gamma 0.3 --seed 2 --fp16
-  evaluate s4_rnn_continued 2
+  progression s4_rnn_continued
   # And once more. The continued blocks run alone (chain 2 is done by then): two engine threads
   # (training gives the same bits at any thread count).
   THREADS=2 train s5_rnn_continued2 --stage real-only-rnn --data real --init runs/s4_rnn_continued \
     --windows "$(windows 60000)" --lr 2e-4 --warmup "$(windows 5)" --lr-step "$(windows 120)" \
     --lr-gamma 0.3 --seed 3 --fp16
-  evaluate s5_rnn_continued2 2
+  progression s5_rnn_continued2
   # A third time at half the learning rate, chosen over s5 on the real-like validation split
   # (eval_val_*.json), not on the test set.
   THREADS=2 train s6_rnn_continued3 --stage real-only-rnn --data real --init runs/s5_rnn_continued2 \
     --windows "$(windows 60000)" --lr 1e-4 --warmup "$(windows 5)" --lr-step "$(windows 140)" \
     --lr-gamma 0.3 --seed 4 --fp16
-  evaluate s6_rnn_continued3 2
+  progression s6_rnn_continued3
   # Then the GRU and the head alone on the frozen backbone (the shipped model): its features are
   # computed once per window, so 300 updates cost about a third of a 200-update block; chosen over
   # s6 on the validation split.
@@ -99,6 +100,15 @@ baseline_chain() {
   train r_rnn --stage real-only-rnn --data real --windows "$(windows 30000)" --lr 3e-4 --warmup "$(windows 20)" \
     --output-init-std 0.01 --lr-step "$(windows 70)" --lr-gamma 0.3 --fp16
   evaluate r_rnn 1  # while chain 1 still trains stage 3
+  # Then chain 1's VGG transfer, beside its stage 3 (waits for the model if chain 1 is behind).
+  await_model s2_real_vgg
+  evaluate s2_real_vgg 1
+}
+await_model() {  # run name: waits for chain 1 to write it; fails if chain 1 ended without it
+  until [ -f "runs/$1/model.evnn" ]; do
+    kill -0 "$chain1" 2>/dev/null || [ -f "runs/$1/model.evnn" ] || { echo "train_recipe: chain 1 ended without runs/$1" >&2; return 1; }
+    sleep 10
+  done
 }
 
 # One evaluation report per model: PREFIX_NAME.{json,txt} (skipped when the JSON exists).
@@ -111,19 +121,24 @@ report() {  # prefix, data folder, run name, engine threads, more evrace eval ar
     --model "runs/$name/model.evnn" --json "${prefix}_$name.json" "$@" > "${prefix}_$name.txt" 2>&1
   stamp "$prefix $name end"
 }
-# AP on the held-out test set (SPEC.md section 7), one report per model, so that a model is
-# evaluated as soon as it exists and the other chain keeps the second core busy.
+# AP on the held-out test set (SPEC.md section 7), one report per model. Inside a chain at one
+# thread, beside the other chain's training; at the end at two (two recordings side by side).
 evaluate() { report eval realtest/test "$1" "$2" --pr-png "pr_$1.png"; }  # run name, engine threads
 # AP on the real-like validation split (recordings of the training set's seed, never trained on):
 # what chooses between the continued blocks, so that the test set only reports.
 validate() { report eval_val real/val "$1" 2; }  # run name
+# The test-set AP of the models between the four variants (stage 3 and the continued blocks:
+# docs/MODEL.md's progression rows) only with ALL_EVALS=1, about 11 min more; the test set
+# chooses nothing.
+progression() { if [ "${ALL_EVALS:-0}" = 1 ]; then evaluate "$1" 2; fi; }  # run name
 
 transfer_chain &
-a=$!
+chain1=$!
 baseline_chain &
-b=$!
-wait $a
-wait $b
+chain2=$!
+wait $chain1
+wait $chain2
+progression s3_rnn_transfer
 evaluate s7_rnn_frozen 2
 cat eval_*.txt
 stamp done

@@ -64,6 +64,51 @@ TEST_F(EvalFixture, GivenReferenceCompatibleMode_WhenScored_ThenWindowsWithoutTr
   EXPECT_EQ(r.recordings[0].scored_windows, 3);
 }
 
+DetectorModel tiny_recurrent() {
+  DetectorModel m("recurrent_detector", model_preset("tiny"));
+  m.model().initialize(3);
+  return m;
+}
+
+TEST_F(EvalFixture, GivenRecordingsSideBySide_WhenEvaluated_ThenTheReportIsTheSequentialOneBitForBit) {
+  const auto recs = scan_recordings(*dir);
+  DetectorModel m = tiny_recurrent();
+  const std::string sequential = report_json({evaluate(m, recs, options(false), nullptr, "m")}, options(false));
+  for (const int threads : {1, 2, 3}) {
+    uint64_t last = 0;
+    int calls = 0;
+    const EvalReport r = evaluate_parallel(tiny_recurrent, recs, options(false), threads, "m", [&](uint64_t done) {
+      EXPECT_EQ(done, last + 1);  // one call at a time, counting up
+      last = done;
+      ++calls;
+    });
+    EXPECT_EQ(report_json({r}, options(false)), sequential) << threads << " threads";
+    EXPECT_EQ(calls, r.windows);
+  }
+  EXPECT_EQ(evaluation_workers(2, 12), 2);
+  EXPECT_EQ(evaluation_workers(3, 2), 2);
+  EXPECT_EQ(evaluation_workers(4, 0), 1);
+}
+
+TEST(EvaluateParallel, GivenATruncatedRecording_WhenEvaluated_ThenTheWorkersErrorNamesTheFile) {
+  const fs::path dir = testing::fresh_temp_dir("eval_truncated");
+  testing::SyntheticOptions o;
+  o.duration_us = 30'000;
+  testing::write_synthetic_recording(dir, "a_100light", o);
+  testing::write_synthetic_recording(dir, "b_100light", o);
+  const fs::path dat = dir / "b_100light_td.dat";
+  fs::resize_file(dat, fs::file_size(dat) - 3);
+  EvalOptions e;
+  e.windows.window_events = 2'000;
+  std::string err;
+  try {
+    evaluate_parallel(tiny_recurrent, scan_recordings(dir), e, 2, "m");
+  } catch (const std::exception& x) {
+    err = x.what();
+  }
+  EXPECT_NE(err.find("b_100light_td.dat"), std::string::npos) << err;
+}
+
 TEST(DecodeRanked, GivenReferenceMode_WhenDecoded_ThenTheRankIsTheClassLogitOfTheSameBox) {
   const nn::YoloGeometry g;
   std::vector<float> out(static_cast<size_t>(g.outputs()), -10.0f);

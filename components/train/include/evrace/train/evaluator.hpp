@@ -53,6 +53,18 @@ EvalReport evaluate(DetectorModel& model, const std::vector<Recording>& recordin
                     nn::ThreadPool* pool, const std::string& label,
                     const std::function<void(uint64_t)>& progress = {});
 
+// The same report, bit for bit, with the recordings spread over evaluation_workers(threads, n)
+// threads: each scores whole recordings (the recurrent state runs through a recording in order)
+// with its own model from `make_model` and threads / workers engine threads. A single window is
+// too small a task to keep two engine threads busy (1.13x from the second thread), whole
+// recordings side by side are not. progress(windows done) is called from the workers, one call
+// at a time. The first error of a worker (a corrupt recording) is rethrown here.
+EvalReport evaluate_parallel(const std::function<DetectorModel()>& make_model, const std::vector<Recording>& recordings,
+                             const EvalOptions& options, int threads, const std::string& label,
+                             const std::function<void(uint64_t)>& progress = {});
+// min(threads, recordings), at least 1.
+int evaluation_workers(int threads, size_t recordings);
+
 // Decodes one output row; rank_scores receive the confidence (default) or the raw class logit
 // (reference-compatible). Boxes in plane pixels.
 std::vector<nn::Detection> decode_ranked(const float* sample, const nn::YoloGeometry& g, const EvalOptions& options,
