@@ -5,8 +5,8 @@
 #
 # Usage: [ALL_EVALS=1] bash tools/train_recipe.sh OUT_DIR [SCALE]
 #   OUT_DIR    work folder (data sets, runs, logs, tables); about 12 GB at SCALE 1
-#   SCALE      multiplies every stage's window count and step schedule (default 1: about 3 h on
-#              2 cores, plus 4 min of datagen)
+#   SCALE      multiplies every stage's window count and step schedule (default 1: about 2 h 57 min
+#              on 2 cores, plus 4 min of datagen)
 #   ALL_EVALS  1: also the test-set AP of stage 3 and the continued blocks (about 11 min more)
 #
 # The two chains (transfer: sim-vgg -> real-vgg -> rnn-transfer; baselines: real-only-vgg ->
