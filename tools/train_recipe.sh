@@ -7,7 +7,7 @@
 #   OUT_DIR    work folder (data sets, runs, logs, tables); about 12 GB at SCALE 1
 #   SCALE      multiplies every stage's window count and step schedule (default 1: about 2 h 57 min
 #              on 2 cores, plus 4 min of datagen)
-#   ALL_EVALS  1: also the test-set AP of stage 3 and the continued blocks (about 11 min more)
+#   ALL_EVALS  1: also the test-set AP of stage 3 and the continued blocks (about 9 min more)
 #
 # The two chains (transfer: sim-vgg -> real-vgg -> rnn-transfer; baselines: real-only-vgg ->
 # real-only-rnn) run side by side with one engine thread each: on this 2-core machine that gives
@@ -128,7 +128,7 @@ evaluate() { report eval realtest/test "$1" "$2" --pr-png "pr_$1.png"; }  # run 
 # what chooses between the continued blocks, so that the test set only reports.
 validate() { report eval_val real/val "$1" 2; }  # run name
 # The test-set AP of the models between the four variants (stage 3 and the continued blocks:
-# docs/MODEL.md's progression rows) only with ALL_EVALS=1, about 11 min more; the test set
+# docs/MODEL.md's progression rows) only with ALL_EVALS=1, about 9 min more; the test set
 # chooses nothing.
 progression() { if [ "${ALL_EVALS:-0}" = 1 ]; then evaluate "$1" 2; fi; }  # run name
 
