@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/core.h>
 
@@ -33,6 +34,7 @@ struct TrainCli {
   int64_t lr_step = 0;
   double lr_gamma = 0.1;
   int64_t warmup = 0;
+  std::vector<std::string> lr_scales;
   double output_init_std = 0.0;
   uint64_t seed = 1;
   int threads = 2;
@@ -101,6 +103,7 @@ void run(const TrainCli& c) {
   o.lr_step_updates = c.lr_step;
   o.lr_gamma = c.lr_gamma;
   o.warmup_updates = c.warmup;
+  for (const std::string& text : c.lr_scales) o.lr_scales.push_back(tr::parse_lr_scale(text));
   o.output_init_std = c.output_init_std;
   o.seed = c.seed;
   o.threads = c.threads;
@@ -189,6 +192,9 @@ void register_train(CLI::App& app) {
   cmd->add_option("--lr-gamma", c->lr_gamma, "Factor of the step schedule (default 0.1)");
   cmd->add_option("--warmup", c->warmup, "Ramp the learning rate up linearly over the first N updates (default 0: none)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--lr-scale", c->lr_scales,
+                  "PREFIX=FACTOR: multiply the rate of the parameters whose names start with PREFIX (e.g. "
+                  "head.fc1=0.3, block=3, gru.=3); repeatable, the longest matching prefix decides");
   cmd->add_option("--output-init-std", c->output_init_std,
                   "Stages from scratch: draw the YOLO output layer's weights from normal(0, S) (default 0: He init)")
       ->check(CLI::NonNegativeNumber);

@@ -39,6 +39,40 @@ TEST(Adam, GivenThreeGradients_WhenStepped_ThenHandComputedBiasCorrectedUpdates)
   EXPECT_EQ(adam.steps(), 3);
 }
 
+TEST(Adam, GivenLearningRateScales_WhenStepped_ThenEachParameterMovesAsAloneAtItsScaledRate) {
+  // Two parameters at scales 1 and 3 move exactly as each would alone at lr and 3 lr.
+  Matrix a = Matrix::Constant(2, 2, 0.5F), b = a, ga = Matrix::Constant(2, 2, 0.2F), gb = ga;
+  Matrix a1 = a, b1 = b, ga1 = ga, gb1 = gb;
+  AdamOptions o;
+  o.learning_rate = 1e-3;
+  Adam both({{"a", &a, &ga}, {"b", &b, &gb}}, o);
+  both.set_learning_rate_scales({1.0, 3.0});
+  Adam alone_a({{"a", &a1, &ga1}}, o);
+  AdamOptions o3 = o;
+  o3.learning_rate = 3e-3;
+  Adam alone_b({{"b", &b1, &gb1}}, o3);
+  for (float g : {0.2F, -0.7F, 0.1F}) {
+    ga.setConstant(g), gb.setConstant(g), ga1.setConstant(g), gb1.setConstant(g);
+    both.step(), alone_a.step(), alone_b.step();
+  }
+  EXPECT_EQ(a, a1);
+  EXPECT_EQ(b, b1);
+  EXPECT_NE(a, b);
+}
+
+TEST(Adam, GivenBadLearningRateScales_WhenSet_ThenTheErrorNamesTheParameterOrCount) {
+  Matrix v(1, 1), g(1, 1);
+  Adam adam({{"head.fc1.weight", &v, &g}});
+  try {
+    adam.set_learning_rate_scales({0.0});
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("head.fc1.weight"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(adam.set_learning_rate_scales({1.0, 2.0}), std::invalid_argument);
+  EXPECT_EQ(adam.learning_rate_scales(), std::vector<double>{1.0});
+}
+
 TEST(Adam, GivenSavedState_WhenLoadedIntoAFreshOptimiser_ThenTheNextStepIsIdentical) {
   Matrix a = Matrix::Constant(2, 3, 0.5F), ga = Matrix::Constant(2, 3, 0.1F);
   Matrix b = a, gb = ga;

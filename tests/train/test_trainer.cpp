@@ -75,6 +75,60 @@ TEST(LearningRate, GivenWarmupAndSteps_WhenAsked_ThenRampsLinearlyThenStepsDown)
   EXPECT_DOUBLE_EQ(learning_rate_at(o, 0), 1e-3);
 }
 
+TEST(LearningRateScales, GivenPrefixes_WhenResolved_ThenTheLongestMatchDecidesAndOthersStayAtOne) {
+  const std::vector<std::string> names = {"block1.conv1.weight", "gru.w_z", "head.fc1.weight", "head.fc2.weight"};
+  const std::vector<double> s = learning_rate_scales({{"head", 0.5}, {"head.fc1", 0.25}, {"block", 3.0}}, names);
+  EXPECT_EQ(s, (std::vector<double>{3.0, 1.0, 0.25, 0.5}));
+  EXPECT_EQ(learning_rate_scales({}, names), std::vector<double>(4, 1.0));
+  const std::string e = error_of([&] { learning_rate_scales({{"fc1", 2.0}}, names); });
+  EXPECT_NE(e.find("'fc1'"), std::string::npos) << e;
+}
+
+TEST(LearningRateScales, GivenText_WhenParsed_ThenPrefixAndFactorOrAnErrorNamingTheText) {
+  const LrScale s = parse_lr_scale("head.fc1=0.3");
+  EXPECT_EQ(s.prefix, "head.fc1");
+  EXPECT_DOUBLE_EQ(s.factor, 0.3);
+  for (const char* bad : {"head.fc1", "=2", "gru.=", "gru.=2x", "gru.=x"}) {
+    const std::string e = error_of([&] { parse_lr_scale(bad); });
+    EXPECT_NE(e.find(std::string("'") + bad + "'"), std::string::npos) << bad << ": " << e;
+  }
+}
+
+TEST_F(TrainerFixture, GivenLrScales_WhenTrained_ThenOnlyTheScaledLayersMoveDifferently) {
+  // A scale of 1 everywhere is the run without scales, bit for bit; a scale on the head changes
+  // the head but not the first update's backbone step (Adam's step is per parameter).
+  TrainOptions plain = tiny(Stage::kSimVgg, "lrs_plain");
+  plain.windows = plain.lanes;  // one update
+  TrainOptions ones = tiny(Stage::kSimVgg, "lrs_ones");
+  ones.windows = ones.lanes;
+  ones.lr_scales = {{"head", 1.0}, {"block", 1.0}};
+  TrainOptions head = tiny(Stage::kSimVgg, "lrs_head");
+  head.windows = head.lanes;
+  head.lr_scales = {{"head.fc1", 0.1}};
+  run_training(plain), run_training(ones), run_training(head);
+  EXPECT_EQ(slurp(plain.out / "model.evnn"), slurp(ones.out / "model.evnn"));
+  DetectorModel p = DetectorModel::load(plain.out / "model.evnn");
+  DetectorModel h = DetectorModel::load(head.out / "model.evnn");
+  const auto a = p.model().parameters();
+  const auto b = h.model().parameters();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    if (a[k].name.rfind("head.fc1", 0) == 0) {
+      EXPECT_NE(*a[k].value, *b[k].value) << a[k].name;
+    } else {
+      EXPECT_EQ(*a[k].value, *b[k].value) << a[k].name;
+    }
+  }
+  TrainOptions frozen = tiny(Stage::kRealOnlyRnn, "lrs_frozen");
+  frozen.freeze_backbone = true;
+  frozen.lr_scales = {{"block", 2.0}};  // frozen: not trained, so it matches nothing
+  const std::string e = error_of([&] { run_training(frozen); });
+  EXPECT_NE(e.find("--lr-scale block=2"), std::string::npos) << e;
+  TrainOptions negative = tiny(Stage::kSimVgg, "lrs_negative");
+  negative.lr_scales = {{"head", -1.0}};
+  EXPECT_NE(error_of([&] { run_training(negative); }).find("--lr-scale head=-1"), std::string::npos);
+}
+
 TEST_F(TrainerFixture, GivenAFinishedRun_WhenReported_ThenTheHeadActivityOfTheLastBatchIsThere) {
   const TrainResult r = run_training(tiny(Stage::kRealOnlyRnn, "head_activity"));
   EXPECT_EQ(r.head.units, model_preset("tiny").hidden_features);
@@ -140,6 +194,24 @@ TEST_F(TrainerFixture, GivenAStoppedRun_WhenResumed_ThenItEqualsTheUninterrupted
   const TrainResult resumed = run_training(part);
   EXPECT_TRUE(resumed.finished);
   EXPECT_EQ(slurp(full.out / "loss.csv"), slurp(part.out / "loss.csv"));
+  EXPECT_EQ(slurp(full.out / "model.evnn"), slurp(part.out / "model.evnn"));
+}
+
+TEST_F(TrainerFixture, GivenLrScales_WhenResumed_ThenTheSameScalesContinueExactlyAndOthersAreRefused) {
+  TrainOptions full = tiny(Stage::kRealOnlyRnn, "lrs_resume_full");
+  full.lr_scales = {{"gru.", 3.0}, {"head.fc1", 0.5}};
+  run_training(full);
+  TrainOptions part = tiny(Stage::kRealOnlyRnn, "lrs_resume_part");
+  part.lr_scales = full.lr_scales;
+  part.stop_after_updates = 3;
+  run_training(part);
+  part.stop_after_updates = 0;
+  part.resume = true;
+  TrainOptions other = part;
+  other.lr_scales = {{"gru.", 2.0}};
+  const std::string e = error_of([&] { run_training(other); });
+  EXPECT_NE(e.find("lr_scales = 'gru.=3,head.fc1=0.5', this run has 'gru.=2'"), std::string::npos) << e;
+  EXPECT_TRUE(run_training(part).finished);
   EXPECT_EQ(slurp(full.out / "model.evnn"), slurp(part.out / "model.evnn"));
 }
 

@@ -8,6 +8,7 @@
 #include <iterator>
 #include <ostream>
 #include <stdexcept>
+#include <string>
 
 #include "evrace/nn/binary_io.hpp"
 
@@ -30,6 +31,21 @@ Adam::Adam(std::vector<Parameter> parameters, AdamOptions options)
     m_.push_back(Eigen::MatrixXd::Zero(p.value->rows(), p.value->cols()));
     v_.push_back(Eigen::MatrixXd::Zero(p.value->rows(), p.value->cols()));
   }
+  scales_.assign(parameters_.size(), 1.0);
+}
+
+void Adam::set_learning_rate_scales(std::vector<double> scales) {
+  if (scales.size() != parameters_.size()) {
+    throw std::invalid_argument("adam: " + std::to_string(scales.size()) + " learning-rate scales for " +
+                                std::to_string(parameters_.size()) + " parameters");
+  }
+  for (size_t k = 0; k < scales.size(); ++k) {
+    if (!(scales[k] > 0.0) || !std::isfinite(scales[k])) {
+      throw std::invalid_argument("adam: learning-rate scale of " + parameters_[k].name + " is " +
+                                  std::to_string(scales[k]) + " (must be finite and > 0)");
+    }
+  }
+  scales_ = std::move(scales);
 }
 
 void Adam::step() {
@@ -42,12 +58,13 @@ void Adam::step() {
     const Matrix& grad = *parameters_[k].grad;
     Eigen::MatrixXd& m = m_[k];
     Eigen::MatrixXd& v = v_[k];
+    const double lr = options_.learning_rate * scales_[k];  // exactly the rate when the scale is 1
     for (Eigen::Index r = 0; r < value.rows(); ++r)
       for (Eigen::Index c = 0; c < value.cols(); ++c) {
         const double g = grad(r, c);
         m(r, c) = options_.beta1 * m(r, c) + (1.0 - options_.beta1) * g;
         v(r, c) = options_.beta2 * v(r, c) + (1.0 - options_.beta2) * g * g;
-        const double update = options_.learning_rate * (m(r, c) / c1) / (std::sqrt(v(r, c) / c2) + options_.epsilon);
+        const double update = lr * (m(r, c) / c1) / (std::sqrt(v(r, c) / c2) + options_.epsilon);
         value(r, c) = static_cast<float>(value(r, c) - update);
       }
   }

@@ -113,6 +113,7 @@ json meta_json(const CheckpointMeta& m) {
   j["window_events"] = m.window_events;
   j["mapping"] = m.mapping;
   j["freeze_backbone"] = m.freeze_backbone;
+  j["lr_scales"] = m.lr_scales;
   j["recordings"] = m.recordings;
   j["update"] = m.update;
   j["step"] = m.step;
@@ -172,6 +173,7 @@ CheckpointMeta read_checkpoint_meta(const fs::path& dir) {
     m.window_events = j.at("window_events").get<uint64_t>();
     m.mapping = j.at("mapping").get<std::string>();
     m.freeze_backbone = j.at("freeze_backbone").get<bool>();
+    m.lr_scales = j.value("lr_scales", std::string());  // absent before --lr-scale existed
     m.recordings = j.at("recordings").get<std::vector<std::string>>();
     m.update = j.at("update").get<int64_t>();
     m.step = j.at("step").get<int64_t>();
@@ -207,6 +209,7 @@ void check_resumable(const CheckpointMeta& saved, const CheckpointMeta& now, con
   differ("window_events", std::to_string(saved.window_events), std::to_string(now.window_events));
   differ("mapping", saved.mapping, now.mapping);
   differ("freeze_backbone", saved.freeze_backbone ? "true" : "false", now.freeze_backbone ? "true" : "false");
+  differ("lr_scales", "'" + saved.lr_scales + "'", "'" + now.lr_scales + "'");
   differ("recordings", json(saved.recordings).dump(), json(now.recordings).dump());
 }
 

@@ -36,6 +36,12 @@ void check_options(const TrainOptions& o) {
   if (o.freeze_backbone && !stage_info(o.stage).recurrent) {
     bad(fmt::format("--freeze-backbone applies to the recurrent stages only, not {}", stage_info(o.stage).name));
   }
+  for (const LrScale& s : o.lr_scales) {
+    if (s.prefix.empty()) bad("--lr-scale needs a parameter-name prefix before '='");
+    if (!(s.factor > 0.0) || !std::isfinite(s.factor)) {
+      bad(fmt::format("--lr-scale {}={} must be finite and positive", s.prefix, s.factor));
+    }
+  }
 }
 
 // A model file, a run folder (its model.evnn) or a checkpoint folder (its model.evnn).
@@ -114,6 +120,48 @@ void write_loss_png(const fs::path& path, const std::vector<LossRecord>& losses)
   viz::write_line_plot(path, s, o);
 }
 
+LrScale parse_lr_scale(const std::string& text) {
+  const size_t eq = text.find('=');
+  auto bad = [&] {
+    throw std::invalid_argument(fmt::format("--lr-scale '{}': expected PREFIX=FACTOR, e.g. head.fc1=0.3", text));
+  };
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) bad();
+  LrScale s;
+  s.prefix = text.substr(0, eq);
+  const std::string number = text.substr(eq + 1);
+  size_t used = 0;
+  try {
+    s.factor = std::stod(number, &used);
+  } catch (const std::exception&) {
+    bad();
+  }
+  if (used != number.size()) bad();
+  return s;
+}
+
+std::vector<double> learning_rate_scales(const std::vector<LrScale>& scales, const std::vector<std::string>& names) {
+  std::vector<double> out(names.size(), 1.0);
+  std::vector<size_t> matched_length(names.size(), 0);
+  for (const LrScale& s : scales) {
+    bool any = false;
+    for (size_t k = 0; k < names.size(); ++k) {
+      if (names[k].rfind(s.prefix, 0) != 0) continue;
+      any = true;
+      if (s.prefix.size() >= matched_length[k]) {  // the longest prefix decides (a repeat: the last)
+        matched_length[k] = s.prefix.size();
+        out[k] = s.factor;
+      }
+    }
+    if (!any) {
+      std::string first = names.empty() ? std::string("none") : names.front();
+      throw std::invalid_argument(fmt::format("--lr-scale {}={}: no trained parameter's name starts with '{}' "
+                                              "({} trained parameters, the first {})",
+                                              s.prefix, s.factor, s.prefix, names.size(), first));
+    }
+  }
+  return out;
+}
+
 double learning_rate_at(const TrainOptions& o, int64_t update) {
   double lr = o.learning_rate;
   if (o.lr_step_updates > 0) lr *= std::pow(o.lr_gamma, static_cast<double>(update / o.lr_step_updates));
@@ -172,6 +220,11 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
     if (!(o.freeze_backbone && is_backbone(p.name))) trained.push_back(p);
   }
   nn::Adam adam(trained, {o.learning_rate});
+  {
+    std::vector<std::string> names;
+    for (const nn::Parameter& p : trained) names.push_back(p.name);
+    adam.set_learning_rate_scales(learning_rate_scales(o.lr_scales, names));
+  }
 
   LaneStreamer streamer(recordings, o.lanes, o.seed, o.window);
   const int64_t steps_per_update = info.recurrent ? o.tbptt : 1;
@@ -191,6 +244,9 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   meta.window_events = o.window.window_events;
   meta.mapping = mapping_name(o.window.mapping);
   meta.freeze_backbone = o.freeze_backbone;
+  for (const LrScale& s : o.lr_scales) {
+    meta.lr_scales += fmt::format("{}{}={}", meta.lr_scales.empty() ? "" : ",", s.prefix, s.factor);
+  }
   for (const Recording& r : recordings) meta.recordings.push_back(r.stem);
 
   fs::create_directories(o.out);

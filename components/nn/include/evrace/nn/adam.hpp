@@ -33,6 +33,10 @@ class Adam {
   int64_t steps() const { return steps_; }
   const AdamOptions& options() const { return options_; }
   void set_learning_rate(double lr) { options_.learning_rate = lr; }
+  // Per-parameter multipliers of the learning rate, in the order of the constructor's parameters
+  // (default: all 1). Not part of the saved state: a resumed run passes them again.
+  void set_learning_rate_scales(std::vector<double> scales);
+  const std::vector<double>& learning_rate_scales() const { return scales_; }
 
   // Binary state: magic "EVADAM01", u32 version 1, i64 steps, u32 count, then per parameter
   // name (u32 length + bytes), i64 rows, i64 cols, rows*cols doubles m, then v; little-endian.
@@ -46,6 +50,7 @@ class Adam {
   AdamOptions options_;
   int64_t steps_ = 0;
   std::vector<Eigen::MatrixXd> m_, v_;
+  std::vector<double> scales_;
 };
 
 }  // namespace evrace::nn

@@ -52,6 +52,7 @@ struct CheckpointMeta {
   uint64_t window_events = 0;
   std::string mapping;  // "pad" / "resize"
   bool freeze_backbone = false;
+  std::string lr_scales;  // --lr-scale as given, "PREFIX=FACTOR" joined by ","; "" for none
   std::vector<std::string> recordings;  // training stems, in data-set order
   // Progress.
   int64_t update = 0;

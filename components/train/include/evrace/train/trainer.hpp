@@ -23,6 +23,15 @@
 
 namespace evrace::train {
 
+// A learning-rate multiplier for the parameters whose names start with `prefix` ("head.fc1",
+// "block", "gru."). Where several prefixes match, the longest decides.
+struct LrScale {
+  std::string prefix;
+  double factor = 1.0;
+};
+// "PREFIX=FACTOR" (the --lr-scale syntax); throws std::invalid_argument naming the text.
+LrScale parse_lr_scale(const std::string& text);
+
 struct TrainOptions {
   Stage stage = Stage::kSimVgg;
   std::filesystem::path data;  // folder with train/ (and val/) splits, or a flat folder of recordings
@@ -41,6 +50,11 @@ struct TrainOptions {
   // warmup updates (0: none). Adam's first steps move every weight by about the full rate; on the
   // 8960-wide head layer that overshoots and kills ReLU units before the gradients settle.
   int64_t warmup_updates = 0;
+  // Per-layer rates: each trained parameter's rate is the schedule's times the factor of its
+  // longest matching prefix (1 where none matches). A prefix that matches no trained parameter is
+  // an error. The wide head layer (head.fc1, 9.2 M of the 14.9 M weights) overshoots at rates the
+  // convolutions and the GRU take.
+  std::vector<LrScale> lr_scales;
   // > 0: a stage that starts from scratch draws the YOLO output layer's weights (head.fc2) from
   // normal(0, output_init_std) instead of He's normal(0, sqrt(2/1024)). He's scale makes the first
   // outputs large (loss about 40); the gradient that shrinks them pushes every fc1 unit below zero
@@ -67,6 +81,10 @@ struct TrainOptions {
 
 // The learning rate of update `update` (0-based): the warm-up ramp, then the step schedule.
 double learning_rate_at(const TrainOptions& o, int64_t update);
+
+// The multiplier of each parameter named in `names` (in order) under `scales`; throws
+// std::invalid_argument for a prefix that matches none of them.
+std::vector<double> learning_rate_scales(const std::vector<LrScale>& scales, const std::vector<std::string>& names);
 
 struct TrainProgress {
   int64_t update = 0;
