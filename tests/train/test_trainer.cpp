@@ -180,6 +180,38 @@ TEST_F(TrainerFixture, GivenTheSameSeed_WhenTrainedTwice_ThenLossCsvAndModelAreI
   EXPECT_TRUE(fs::exists(a.out / "val.csv"));
 }
 
+TEST(TrainerValidation, GivenTwoValRecordings_WhenValidatedAtTwoThreads_ThenTheSameRecordsAsOneThread) {
+  // At two threads the validation scores its two recordings side by side on copies of the model;
+  // at one, one after the other on the model itself. val.csv (AP, TP, FP per epoch) must agree.
+  const fs::path data = testing::fresh_temp_dir("trainer_val_data");
+  testing::SyntheticOptions so;
+  so.duration_us = 30'000;
+  testing::write_synthetic_dataset(data, 3, 2, 0, so);
+  auto options = [&](int threads, const std::string& run) {
+    TrainOptions o;
+    o.stage = Stage::kRealOnlyRnn;
+    o.data = data;
+    o.out = testing::fresh_temp_dir(run);
+    o.config = model_preset("tiny");
+    o.lanes = 3;
+    o.tbptt = 2;
+    o.window.window_events = 2'000;
+    o.epochs = 2.0;
+    o.learning_rate = 1e-3;
+    o.threads = threads;
+    o.seed = 5;
+    return o;
+  };
+  const TrainOptions two = options(2, "val_two");
+  const TrainOptions one = options(1, "val_one");
+  const TrainResult r = run_training(two);
+  run_training(one);
+  ASSERT_GE(r.validation.size(), 2U);
+  EXPECT_GT(r.validation.back().false_positives + r.validation.back().true_positives, 0);
+  EXPECT_EQ(slurp(two.out / "val.csv"), slurp(one.out / "val.csv"));
+  EXPECT_FALSE(fs::exists(two.out / "val_model.evnn.partial"));
+}
+
 TEST_F(TrainerFixture, GivenAStoppedRun_WhenResumed_ThenItEqualsTheUninterruptedRun) {
   const TrainOptions full = tiny(Stage::kRealOnlyRnn, "resume_full");
   run_training(full);

@@ -63,14 +63,25 @@ std::string mapping_name(events::PlaneMapping::Mode m) { return m == events::Pla
 
 ValRecord validate(DetectorModel& model, const std::vector<Recording>& val, const TrainOptions& o, nn::ThreadPool& pool,
                    int64_t update, double epoch) {
-  // Evaluation runs the network with its own state; the training lanes' state is put back after.
-  const nn::RecurrentState kept = model.state();
   EvalOptions eo;
   eo.windows = o.window;
   eo.max_windows_per_recording = o.val_max_windows;
-  model.state().reset();
-  const EvalReport r = evaluate(model, val, eo, &pool, "val");
-  model.state() = kept;
+  EvalReport r;
+  if (evaluation_workers(o.threads, val.size()) > 1) {
+    // Whole recordings side by side, each worker on its own copy of the model (evaluator.hpp):
+    // the same report bit for bit, and both cores busy (one window keeps two engine threads
+    // only 1.13x as busy as one). The copy goes through an fp32 model file, which is lossless.
+    const fs::path copy = o.out / "val_model.evnn.partial";
+    nn::save_model(copy, model.model());
+    r = evaluate_parallel([&copy] { return DetectorModel::load(copy); }, val, eo, o.threads, "val");
+    fs::remove(copy);
+  } else {
+    // Evaluation runs the network with its own state; the training lanes' state is put back after.
+    const nn::RecurrentState kept = model.state();
+    model.state().reset();
+    r = evaluate(model, val, eo, &pool, "val");
+    model.state() = kept;
+  }
   return {update, epoch, r.overall.ap, r.overall.true_positives, r.overall.false_positives};
 }
 
