@@ -142,6 +142,11 @@ void run_drive(const DriveOptions& o) {
   }
   node.stop();
   if (node.error()) std::rethrow_exception(node.error());
+  // Reliable readers (a recorder) may still be missing the last packets: give them up to 5 s
+  // before the writer goes, as `evrace play` does.
+  if (!node.wait_for_acknowledgments(std::chrono::seconds(5))) {
+    fmt::print(stderr, "evrace drive: warning: not every reliable subscriber acknowledged the last packets within 5 s\n");
+  }
   const auto& c = node.counters();
   fmt::print("evrace drive: published {} packets, {} events, {:.1f} MB in {:.1f} s ({}); "
              "late packets {}, dropped events {}, skipped by the source {}, publish failures {}\n",

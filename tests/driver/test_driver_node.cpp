@@ -92,6 +92,8 @@ TEST_P(DriverNodeDds, GivenAShortFile_WhenPublishedReliably_ThenTheSubscriberDec
   }
   node.stop();
   node.stop();  // idempotent
+  // What evrace drive does before it exits: the reliable reader has acknowledged every packet.
+  EXPECT_TRUE(node.wait_for_acknowledgments(std::chrono::seconds(5)));
 
   const MonitorTotals totals = monitor.totals();
   EXPECT_EQ(totals.packets, published);

@@ -1,5 +1,7 @@
 #include "evrace/driver/driver_node.hpp"
 
+#include <fastdds/dds/publisher/DataWriter.hpp>
+
 #include "evrace/core/logging.hpp"
 
 namespace evrace::driver {
@@ -54,6 +56,12 @@ void DriverNode::stop() {
   if (diagnostics_) {
     diagnostics_->stop();
   }
+}
+
+bool DriverNode::wait_for_acknowledgments(std::chrono::milliseconds timeout) const {
+  const auto ms = timeout.count();
+  const eprosima::fastrtps::Duration_t d(static_cast<int32_t>(ms / 1000), static_cast<uint32_t>((ms % 1000) * 1'000'000));
+  return publisher_->dds()->wait_for_acknowledgments(d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
 }
 
 bool DriverNode::wait_finished(std::chrono::milliseconds timeout) const {

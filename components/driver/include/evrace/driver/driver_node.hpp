@@ -66,6 +66,10 @@ class DriverNode {
   bool wait_for_matched(int count, std::chrono::milliseconds timeout) const {
     return publisher_->wait_for_matched(count, timeout);
   }
+  // After stop(): waits until every matched reliable reader has acknowledged what was published
+  // (true), or the timeout passed (false). Without it the process can end with the last reliable
+  // packets still unacknowledged, and a recorder misses them. Best-effort writers return at once.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) const;
   const std::string& topic() const { return publisher_->topic(); }      // resolved ROS name
   const std::string& profile() const { return publisher_->profile(); }  // XML profile applied
   const EventSource& source() const { return *source_; }
