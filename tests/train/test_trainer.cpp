@@ -180,26 +180,19 @@ TEST_F(TrainerFixture, GivenTheSameSeed_WhenTrainedTwice_ThenLossCsvAndModelAreI
   EXPECT_TRUE(fs::exists(a.out / "val.csv"));
 }
 
-TEST(TrainerValidation, GivenTwoValRecordings_WhenValidatedAtTwoThreads_ThenTheSameRecordsAsOneThread) {
+TEST_F(TrainerFixture, GivenTwoValRecordings_WhenValidatedAtTwoThreads_ThenTheSameRecordsAsOneThread) {
   // At two threads the validation scores its two recordings side by side on copies of the model;
   // at one, one after the other on the model itself. val.csv (AP, TP, FP per epoch) must agree.
-  const fs::path data = testing::fresh_temp_dir("trainer_val_data");
+  const fs::path two_val = testing::fresh_temp_dir("trainer_val_data");
   testing::SyntheticOptions so;
   so.duration_us = 30'000;
-  testing::write_synthetic_dataset(data, 3, 2, 0, so);
+  testing::write_synthetic_dataset(two_val, 3, 2, 0, so);
   auto options = [&](int threads, const std::string& run) {
-    TrainOptions o;
-    o.stage = Stage::kRealOnlyRnn;
-    o.data = data;
-    o.out = testing::fresh_temp_dir(run);
-    o.config = model_preset("tiny");
-    o.lanes = 3;
-    o.tbptt = 2;
-    o.window.window_events = 2'000;
+    TrainOptions o = tiny(Stage::kRealOnlyRnn, run);
+    o.data = two_val;
+    o.windows = 0;
     o.epochs = 2.0;
-    o.learning_rate = 1e-3;
     o.threads = threads;
-    o.seed = 5;
     return o;
   };
   const TrainOptions two = options(2, "val_two");
