@@ -73,7 +73,12 @@ ValRecord validate(DetectorModel& model, const std::vector<Recording>& val, cons
     // only 1.13x as busy as one). The copy goes through an fp32 model file, which is lossless.
     const fs::path copy = o.out / "val_model.evnn.partial";
     nn::save_model(copy, model.model());
-    r = evaluate_parallel([&copy] { return DetectorModel::load(copy); }, val, eo, o.threads, "val");
+    try {
+      r = evaluate_parallel([&copy] { return DetectorModel::load(copy); }, val, eo, o.threads, "val");
+    } catch (...) {
+      fs::remove(copy);  // a corrupt val recording: the error goes on, the copy does not stay behind
+      throw;
+    }
     fs::remove(copy);
   } else {
     // Evaluation runs the network with its own state; the training lanes' state is put back after.
