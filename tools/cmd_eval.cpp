@@ -83,7 +83,7 @@ void run(const EvalCli& c) {
   if (c.per_recording) {
     for (const tr::EvalReport& r : reports) fmt::print("{}\n", tr::recording_table(r));
   }
-  fmt::print("{}\n{}", tr::table_one(reports), tr::table_two(reports));
+  fmt::print("{}\n{}\n{}", tr::table_one(reports), tr::table_two(reports), tr::size_table(reports, o.confidence_threshold));
   if (!c.json.empty()) {
     std::ofstream f(c.json);
     f << tr::report_json(reports, o) << "\n";

@@ -36,6 +36,7 @@ struct TrainCli {
   int64_t warmup = 0;
   std::vector<std::string> lr_scales;
   double output_init_std = 0.0;
+  int64_t recycle_dormant = 0;
   uint64_t seed = 1;
   int threads = 2;
   std::string config = "paper";
@@ -105,6 +106,7 @@ void run(const TrainCli& c) {
   o.warmup_updates = c.warmup;
   for (const std::string& text : c.lr_scales) o.lr_scales.push_back(tr::parse_lr_scale(text));
   o.output_init_std = c.output_init_std;
+  o.recycle_dormant_every = c.recycle_dormant;
   o.seed = c.seed;
   o.threads = c.threads;
   o.config = tr::model_preset(c.config);
@@ -156,6 +158,21 @@ void run(const TrainCli& c) {
   }
   if (r.head.units > 0) {
     fmt::print("head: {} of {} hidden units fire on the last batch\n", r.head.units_firing, r.head.units);
+    if (!r.recycles.empty()) {
+      // At most the first 8 recycles and the last one, and the total.
+      std::string list;
+      int64_t total = 0;
+      for (size_t i = 0; i < r.recycles.size(); ++i) {
+        const auto& [update, units] = r.recycles[i];
+        total += units;
+        if (i < 8 || i + 1 == r.recycles.size()) {
+          list += fmt::format("{}{} at {}", list.empty() ? "" : ", ", units, update);
+        } else if (i == 8) {
+          list += ", ...";
+        }
+      }
+      fmt::print("dormant head units recycled: {} in {} recycles (units at update: {})\n", total, r.recycles.size(), list);
+    }
     // Fewer than a tenth alive: the outputs hardly depend on the input any more (docs/MODEL.md).
     if (r.head.units_firing * 10 < r.head.units) {
       std::fflush(stdout);
@@ -197,6 +214,10 @@ void register_train(CLI::App& app) {
                   "head.fc1=0.3, block=3, gru.=3); repeatable, the longest matching prefix decides");
   cmd->add_option("--output-init-std", c->output_init_std,
                   "Stages from scratch: draw the YOLO output layer's weights from normal(0, S) (default 0: He init)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--recycle-dormant", c->recycle_dormant,
+                  "Every N updates, give the head's hidden units that fired on no window since the last "
+                  "recycle fresh incoming and zero outgoing weights (ReDo; default 0: off)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", c->seed, "Seed of the initialisation and the lane order (default 1)");
   cmd->add_option("--threads", c->threads, "Engine threads (default 2)")->check(CLI::PositiveNumber);

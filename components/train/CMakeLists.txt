@@ -12,6 +12,7 @@ add_library(evrace_train STATIC
   src/reports.cpp
   src/stages.cpp
   src/checkpoint.cpp
+  src/dormant_units.cpp
   src/trainer.cpp)
 target_include_directories(evrace_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(evrace_train PUBLIC evrace_events evrace_nn PRIVATE evrace_viz fmt::fmt nlohmann_json::nlohmann_json)

@@ -78,6 +78,47 @@ TEST(MatchDetections, GivenOverlapJustBelowHalf_WhenMatched_ThenFalsePositive) {
   EXPECT_TRUE(above[0].true_positive);
 }
 
+TEST(MatchDetections, GivenTruePositives_WhenMatched_ThenEachNamesItsTruthBox) {
+  const std::vector<nn::Box> truth{{0, 0, 10, 10}, {50, 50, 30, 30}};
+  const auto m = match_detections({{50, 51, 30, 30}, {100, 100, 5, 5}, {0, 1, 10, 10}}, {0.9, 0.8, 0.7}, truth);
+  EXPECT_EQ(m[0].matched_truth, 1);
+  EXPECT_EQ(m[1].matched_truth, -1);
+  EXPECT_EQ(m[2].matched_truth, 0);
+}
+
+// Truth boxes of 10, 40 and 100 px (sqrt of the area) and 60 x 60; detections: one on the 40 px
+// truth, a 20 px false positive, one of 110 x 100 px on the 100 px truth (104.9 px, same bin), and
+// a 70 x 70 detection of the 60 px truth (IoU 0.73): a true positive counted in the 64-96 bin
+// while its truth is in the 48-64 bin.
+TEST(SizeBins, GivenHandPlacedBoxes_WhenTallied_ThenEachBoxCountsInItsOwnBin) {
+  std::vector<SizeBin> bins = size_bins();
+  ASSERT_EQ(bins.size(), 7u);
+  EXPECT_EQ(bins[0].max_px, 16.0);
+  EXPECT_TRUE(std::isinf(bins[6].max_px));
+  const std::vector<nn::Box> truth{{0, 0, 10, 10}, {20, 20, 40, 40}, {0, 100, 100, 100}, {150, 0, 60, 60}};
+  const std::vector<nn::Box> dets{{20, 20, 40, 40}, {70, 0, 20, 20}, {0, 100, 110, 100}, {145, 0, 70, 70}};
+  const auto m = match_detections(dets, {0.9, 0.8, 0.7, 0.6}, truth);
+  tally_sizes(bins, dets, m, truth);
+  auto expect = [&](size_t b, int64_t truth_boxes, int64_t matched, int64_t detections, int64_t tp) {
+    EXPECT_EQ(bins[b].truth_boxes, truth_boxes) << b;
+    EXPECT_EQ(bins[b].truth_matched, matched) << b;
+    EXPECT_EQ(bins[b].detections, detections) << b;
+    EXPECT_EQ(bins[b].true_positives, tp) << b;
+  };
+  expect(0, 1, 0, 0, 0);  // <16: the 10 px truth, missed
+  expect(1, 0, 0, 1, 0);  // 16-32: the 20 px false positive
+  expect(2, 1, 1, 1, 1);  // 32-48
+  expect(3, 1, 1, 0, 0);  // 48-64: the 60 px truth, found by a 70 px detection
+  expect(4, 0, 0, 1, 1);  // 64-96
+  expect(5, 1, 1, 1, 1);  // 96-128
+  expect(6, 0, 0, 0, 0);
+  std::vector<SizeBin> sum;
+  add_sizes(sum, bins);
+  add_sizes(sum, bins);
+  EXPECT_EQ(sum[5].truth_matched, 2);
+  EXPECT_THROW(tally_sizes(bins, dets, {}, truth), std::invalid_argument);
+}
+
 TEST(MatchDetections, GivenMismatchedScores_WhenMatched_ThenThrows) {
   EXPECT_THROW(match_detections({{0, 0, 1, 1}}, {}, {}), std::invalid_argument);
 }

@@ -152,6 +152,22 @@ TEST_F(EvalFixture, GivenTwoModels_WhenReported_ThenTablesAndJsonCarryEveryModel
   ASSERT_EQ(j["models"].size(), 2u);
   EXPECT_EQ(j["models"][1]["overall"]["fp"].get<int64_t>(), reports[1].overall.false_positives);
   EXPECT_TRUE(j["models"][0]["recordings"][1]["ap"].is_null());  // no truth: null, not NaN
+  // The size bins split the overall counts.
+  for (size_t k = 0; k < reports.size(); ++k) {
+    int64_t truth = 0, matched = 0, detections = 0, tp = 0;
+    for (const auto& bin : j["models"][k]["by_size"]) {
+      truth += bin["truth_boxes"].get<int64_t>();
+      matched += bin["truth_matched"].get<int64_t>();
+      detections += bin["detections"].get<int64_t>();
+      tp += bin["true_positives"].get<int64_t>();
+    }
+    EXPECT_EQ(truth, reports[k].overall.truth_boxes);
+    EXPECT_EQ(matched, reports[k].overall.true_positives);
+    EXPECT_EQ(tp, reports[k].overall.true_positives);
+    EXPECT_EQ(detections, reports[k].overall.true_positives + reports[k].overall.false_positives);
+  }
+  EXPECT_GT(reports[0].overall.true_positives + reports[0].overall.false_positives, 0);
+  EXPECT_NE(size_table(reports, 0.3).find("96-128"), std::string::npos);
   const fs::path png = *dir / "pr.png";
   write_pr_curves(png, reports);
   EXPECT_GT(fs::file_size(png), 1000u);

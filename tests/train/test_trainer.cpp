@@ -240,6 +240,56 @@ TEST_F(TrainerFixture, GivenLrScales_WhenResumed_ThenTheSameScalesContinueExactl
   EXPECT_EQ(slurp(full.out / "model.evnn"), slurp(part.out / "model.evnn"));
 }
 
+// --recycle-dormant: two head units of the init model can never fire (bias -1e6); recycling gives
+// them fresh weights, a stopped run resumes exactly (the counts since the last recycle are in the
+// checkpoint), and another interval is refused on resume. Without it they stay dead.
+TEST_F(TrainerFixture, GivenDeadHeadUnits_WhenTrainedWithRecycling_ThenTheyComeBackAndResumeIsExact) {
+  const fs::path init = testing::fresh_temp_dir("recycle_init") / "init.evnn";
+  {
+    DetectorModel m("recurrent_detector", model_preset("tiny"));
+    m.model().initialize(8);
+    for (const nn::Parameter& p : m.model().parameters()) {
+      if (p.name == "head.fc1.bias") (*p.value)(0, 3) = (*p.value)(0, 7) = -1e6F;
+    }
+    nn::save_model(init, m.model());
+  }
+  auto bias3 = [](const fs::path& model) {
+    DetectorModel m = DetectorModel::load(model);
+    for (const nn::Parameter& p : m.model().parameters()) {
+      if (p.name == "head.fc1.bias") return (*p.value)(0, 3);
+    }
+    return 0.0F;
+  };
+  TrainOptions plain = tiny(Stage::kRealOnlyRnn, "recycle_plain");
+  plain.init = init;
+  EXPECT_TRUE(run_training(plain).recycles.empty());
+  EXPECT_EQ(bias3(plain.out / "model.evnn"), -1e6F);
+
+  TrainOptions full = tiny(Stage::kRealOnlyRnn, "recycle_full");
+  full.init = init;
+  full.recycle_dormant_every = 2;  // 6 updates: recycles after updates 2 and 4
+  const TrainResult r = run_training(full);
+  ASSERT_EQ(r.recycles.size(), 2U);
+  EXPECT_EQ(r.recycles[0].first, 2);
+  EXPECT_GE(r.recycles[0].second, 2);
+  EXPECT_EQ(r.recycles[1].first, 4);
+  EXPECT_GT(bias3(full.out / "model.evnn"), -1.0F);
+
+  TrainOptions part = full;
+  part.out = testing::fresh_temp_dir("recycle_part");
+  part.stop_after_updates = 3;  // between two recycles
+  run_training(part);
+  part.stop_after_updates = 0;
+  part.resume = true;
+  TrainOptions other = part;
+  other.recycle_dormant_every = 3;
+  const std::string e = error_of([&] { run_training(other); });
+  EXPECT_NE(e.find("recycle_dormant_every = 2, this run has 3"), std::string::npos) << e;
+  const TrainResult resumed = run_training(part);
+  EXPECT_EQ(resumed.recycles, r.recycles);
+  EXPECT_EQ(slurp(full.out / "model.evnn"), slurp(part.out / "model.evnn"));
+}
+
 TEST_F(TrainerFixture, GivenAnInterrupt_WhenTraining_ThenItStopsWithACheckpointAndResumesExactly) {
   const TrainOptions full = tiny(Stage::kSimVgg, "interrupt_full");
   run_training(full);

@@ -48,6 +48,25 @@ void Adam::set_learning_rate_scales(std::vector<double> scales) {
   scales_ = std::move(scales);
 }
 
+int Adam::parameter_index(const std::string& name) const {
+  for (size_t k = 0; k < parameters_.size(); ++k) {
+    if (parameters_[k].name == name) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+void Adam::reset_moments(int parameter, Eigen::Index row, Eigen::Index col, Eigen::Index rows, Eigen::Index cols) {
+  if (parameter < 0 || static_cast<size_t>(parameter) >= parameters_.size()) {
+    throw std::out_of_range("adam: no parameter " + std::to_string(parameter));
+  }
+  Eigen::MatrixXd& m = m_[static_cast<size_t>(parameter)];
+  if (row < 0 || col < 0 || rows < 0 || cols < 0 || row + rows > m.rows() || col + cols > m.cols()) {
+    throw std::out_of_range("adam: block outside " + parameters_[static_cast<size_t>(parameter)].name);
+  }
+  m.block(row, col, rows, cols).setZero();
+  v_[static_cast<size_t>(parameter)].block(row, col, rows, cols).setZero();
+}
+
 void Adam::step() {
   ++steps_;
   const double t = static_cast<double>(steps_);

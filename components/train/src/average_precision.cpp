@@ -1,6 +1,9 @@
 #include "evrace/train/average_precision.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <string>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -33,9 +36,63 @@ std::vector<ScoredDetection> match_detections(const std::vector<nn::Box>& detect
     if (best >= iou_threshold && !used[best_t]) {
       used[best_t] = true;
       out[d].true_positive = true;
+      out[d].matched_truth = static_cast<int32_t>(best_t);
     }
   }
   return out;
+}
+
+std::vector<SizeBin> size_bins() {
+  const double edges[] = {0.0, 16.0, 32.0, 48.0, 64.0, 96.0, 128.0, std::numeric_limits<double>::infinity()};
+  std::vector<SizeBin> bins;
+  for (size_t i = 0; i + 1 < std::size(edges); ++i) bins.push_back({edges[i], edges[i + 1]});
+  return bins;
+}
+
+namespace {
+SizeBin& bin_of(std::vector<SizeBin>& bins, const nn::Box& b) {
+  const double s = std::sqrt(std::max(0.0, b.area()));
+  for (SizeBin& bin : bins) {
+    if (s < bin.max_px) return bin;
+  }
+  return bins.back();
+}
+}  // namespace
+
+void tally_sizes(std::vector<SizeBin>& bins, const std::vector<nn::Box>& detections,
+                 const std::vector<ScoredDetection>& matched, const std::vector<nn::Box>& truth) {
+  if (bins.empty() || detections.size() != matched.size()) {
+    throw std::invalid_argument("tally_sizes: no bins, or " + std::to_string(matched.size()) + " matches for " +
+                                std::to_string(detections.size()) + " detections");
+  }
+  std::vector<bool> found(truth.size(), false);
+  for (size_t d = 0; d < detections.size(); ++d) {
+    SizeBin& bin = bin_of(bins, detections[d]);
+    ++bin.detections;
+    if (matched[d].true_positive) {
+      ++bin.true_positives;
+      const auto t = static_cast<size_t>(matched[d].matched_truth);
+      if (t >= truth.size()) throw std::invalid_argument("tally_sizes: a match names no truth box of the window");
+      found[t] = true;
+    }
+  }
+  for (size_t t = 0; t < truth.size(); ++t) {
+    SizeBin& bin = bin_of(bins, truth[t]);
+    ++bin.truth_boxes;
+    if (found[t]) ++bin.truth_matched;
+  }
+}
+
+void add_sizes(std::vector<SizeBin>& a, const std::vector<SizeBin>& b) {
+  if (a.empty()) a = size_bins();
+  if (b.empty()) return;
+  if (a.size() != b.size()) throw std::invalid_argument("add_sizes: different bins");
+  for (size_t i = 0; i < a.size(); ++i) {
+    a[i].truth_boxes += b[i].truth_boxes;
+    a[i].truth_matched += b[i].truth_matched;
+    a[i].detections += b[i].detections;
+    a[i].true_positives += b[i].true_positives;
+  }
 }
 
 double voc_all_points_ap(const std::vector<double>& recall, const std::vector<double>& precision) {

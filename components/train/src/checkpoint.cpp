@@ -114,6 +114,10 @@ json meta_json(const CheckpointMeta& m) {
   j["mapping"] = m.mapping;
   j["freeze_backbone"] = m.freeze_backbone;
   j["lr_scales"] = m.lr_scales;
+  j["recycle_dormant_every"] = m.recycle_dormant_every;
+  j["dormant_fired"] = m.dormant_fired;
+  j["dormant_windows"] = m.dormant_windows;
+  j["recycles"] = m.recycles;
   j["recordings"] = m.recordings;
   j["update"] = m.update;
   j["step"] = m.step;
@@ -174,6 +178,11 @@ CheckpointMeta read_checkpoint_meta(const fs::path& dir) {
     m.mapping = j.at("mapping").get<std::string>();
     m.freeze_backbone = j.at("freeze_backbone").get<bool>();
     m.lr_scales = j.value("lr_scales", std::string());  // absent before --lr-scale existed
+    // absent before --recycle-dormant existed
+    m.recycle_dormant_every = j.value("recycle_dormant_every", int64_t{0});
+    m.dormant_fired = j.value("dormant_fired", std::vector<int64_t>());
+    m.dormant_windows = j.value("dormant_windows", int64_t{0});
+    m.recycles = j.value("recycles", std::vector<std::pair<int64_t, int64_t>>());
     m.recordings = j.at("recordings").get<std::vector<std::string>>();
     m.update = j.at("update").get<int64_t>();
     m.step = j.at("step").get<int64_t>();
@@ -210,6 +219,7 @@ void check_resumable(const CheckpointMeta& saved, const CheckpointMeta& now, con
   differ("mapping", saved.mapping, now.mapping);
   differ("freeze_backbone", saved.freeze_backbone ? "true" : "false", now.freeze_backbone ? "true" : "false");
   differ("lr_scales", "'" + saved.lr_scales + "'", "'" + now.lr_scales + "'");
+  differ("recycle_dormant_every", std::to_string(saved.recycle_dormant_every), std::to_string(now.recycle_dormant_every));
   differ("recordings", json(saved.recordings).dump(), json(now.recordings).dump());
 }
 

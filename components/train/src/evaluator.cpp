@@ -75,6 +75,7 @@ RecordingScore score_recording(DetectorModel& model, const Recording& rec, const
   const nn::YoloGeometry g = model.geometry();
   RecordingWindowReader reader(rec, options.windows);
   RecordingScore score;
+  score.sizes = size_bins();
   score.stem = rec.stem;
   score.light = rec.light;
   LabeledWindow w;
@@ -98,6 +99,7 @@ RecordingScore score_recording(DetectorModel& model, const Recording& rec, const
       if (t.height > 0 && t.width > 0) truth.push_back(to_sensor(t, reader.mapping()));
     }
     std::vector<ScoredDetection> matched = match_detections(boxes, ranks, truth, options.match_iou_threshold);
+    tally_sizes(score.sizes, boxes, matched, truth);
     score.detections.insert(score.detections.end(), matched.begin(), matched.end());
     score.result.truth_boxes += static_cast<int64_t>(truth.size());
   }
@@ -117,6 +119,7 @@ EvalReport summarize(std::vector<RecordingScore> scores, const std::string& labe
   int with_truth = 0;
   for (const RecordingScore& s : report.recordings) {
     report.windows += s.windows;
+    add_sizes(report.sizes, s.sizes);
     all.push_back(&s);
     by_light[light_group(s.light)].push_back(&s);
     if (s.result.truth_boxes > 0) {

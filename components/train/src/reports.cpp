@@ -74,6 +74,33 @@ std::string table_two(const std::vector<EvalReport>& reports) {
   return out;
 }
 
+namespace {
+std::string bin_name(const SizeBin& b) {
+  if (b.min_px == 0.0) return fmt::format("<{:g}", b.max_px);
+  if (std::isinf(b.max_px)) return fmt::format(">={:g}", b.min_px);
+  return fmt::format("{:g}-{:g}", b.min_px, b.max_px);
+}
+std::string share_text(int64_t part, int64_t whole) {
+  return whole > 0 ? fmt::format("{:.3f}", static_cast<double>(part) / static_cast<double>(whole)) : "-";
+}
+}  // namespace
+
+std::string size_table(const std::vector<EvalReport>& reports, double threshold) {
+  const size_t w = name_width(reports);
+  std::string out = fmt::format(
+      "By box size (sqrt of the area, sensor px), detections above {:g}: recall of the truth boxes, precision of the "
+      "detections\n{:<{}}  {:>7}  {:>7}  {:>7}  {:>10}  {:>9}\n",
+      threshold, "model", w, "size", "truth", "recall", "detections", "precision");
+  for (const EvalReport& r : reports) {
+    for (const SizeBin& b : r.sizes) {
+      out += fmt::format("{:<{}}  {:>7}  {:>7}  {:>7}  {:>10}  {:>9}\n", r.model, w, bin_name(b), b.truth_boxes,
+                         share_text(b.truth_matched, b.truth_boxes), b.detections,
+                         share_text(b.true_positives, b.detections));
+    }
+  }
+  return out;
+}
+
 std::string recording_table(const EvalReport& report) {
   size_t w = 9;
   for (const RecordingScore& s : report.recordings) w = std::max(w, s.stem.size());
@@ -97,7 +124,9 @@ std::string report_json(const std::vector<EvalReport>& reports, const EvalOption
                                                           "without truth not scored)"
                                                         : "default (rank by confidence, every window scored)"}};
   j["ap_definitions"] = {{"overall.ap", "VOC all-points AP of the pooled detections of all recordings"},
-                         {"mean_recording_ap", "mean of the per-recording APs over recordings with truth boxes"}};
+                         {"mean_recording_ap", "mean of the per-recording APs over recordings with truth boxes"},
+                         {"by_size", "per sqrt(area) bin in sensor px [min_px, max_px) (null: no upper edge), at the "
+                                     "detection threshold: truth boxes and those matched, detections and true positives"}};
   nlohmann::json models = nlohmann::json::array();
   for (const EvalReport& r : reports) {
     nlohmann::json m;
@@ -108,6 +137,16 @@ std::string report_json(const std::vector<EvalReport>& reports, const EvalOption
     nlohmann::json light = nlohmann::json::object();
     for (const auto& [g, res] : r.per_light) light[g] = result_json(res);
     m["per_light"] = light;
+    nlohmann::json sizes = nlohmann::json::array();
+    for (const SizeBin& b : r.sizes) {
+      sizes.push_back({{"min_px", b.min_px},
+                       {"max_px", std::isinf(b.max_px) ? nlohmann::json(nullptr) : nlohmann::json(b.max_px)},
+                       {"truth_boxes", b.truth_boxes},
+                       {"truth_matched", b.truth_matched},
+                       {"detections", b.detections},
+                       {"true_positives", b.true_positives}});
+    }
+    m["by_size"] = sizes;
     nlohmann::json recs = nlohmann::json::array();
     for (const RecordingScore& s : r.recordings) {
       nlohmann::json x = result_json(s.result);

@@ -11,6 +11,7 @@
 #include "evrace/nn/model_file.hpp"
 #include "evrace/nn/random.hpp"
 #include "evrace/nn/yolo.hpp"
+#include "evrace/train/dormant_units.hpp"
 #include "evrace/train/feature_cache.hpp"
 #include "evrace/viz/plot.hpp"
 
@@ -30,6 +31,7 @@ void check_options(const TrainOptions& o) {
   if (o.lr_step_updates < 0) bad(fmt::format("--lr-step {} must not be negative", o.lr_step_updates));
   if (o.warmup_updates < 0) bad(fmt::format("--warmup {} must not be negative", o.warmup_updates));
   if (!(o.output_init_std >= 0.0)) bad(fmt::format("--output-init-std {} must not be negative", o.output_init_std));
+  if (o.recycle_dormant_every < 0) bad(fmt::format("--recycle-dormant {} must not be negative", o.recycle_dormant_every));
   if (o.windows < 0) bad(fmt::format("--windows {} must not be negative", o.windows));
   if (o.windows == 0 && !(o.epochs > 0.0)) bad(fmt::format("--epochs {} must be positive", o.epochs));
   if (o.out.empty()) bad("--out RUN_DIR is required");
@@ -263,7 +265,10 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   for (const LrScale& s : o.lr_scales) {
     meta.lr_scales += fmt::format("{}{}={}", meta.lr_scales.empty() ? "" : ",", s.prefix, s.factor);
   }
+  meta.recycle_dormant_every = o.recycle_dormant_every;
   for (const Recording& r : recordings) meta.recordings.push_back(r.stem);
+  std::optional<DormantUnitRecycler> recycler;
+  if (o.recycle_dormant_every > 0) recycler.emplace(model);
 
   fs::create_directories(o.out);
   const fs::path checkpoint_dir = o.out / "checkpoint";
@@ -276,6 +281,8 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
     meta.step = saved.step;
     meta.losses = saved.losses;
     meta.validation = saved.validation;
+    meta.recycles = saved.recycles;
+    if (recycler) recycler->restore(saved.dormant_fired, saved.dormant_windows);
   } else if (fs::exists(checkpoint_dir)) {
     throw std::runtime_error(fmt::format("{} already exists: pass --resume to continue it, or choose another --out",
                                          checkpoint_dir.string()));
@@ -290,6 +297,10 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
 
   auto save = [&] {
     meta.positions = streamer.positions();
+    if (recycler) {
+      meta.dormant_fired = recycler->fired();
+      meta.dormant_windows = recycler->windows_observed();
+    }
     save_checkpoint(checkpoint_dir, model, adam, meta);
     write_loss_csv(o.out / "loss.csv", meta.losses);
     if (!meta.validation.empty()) write_val_csv(o.out / "val.csv", meta.validation);
@@ -337,6 +348,7 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
         if (last_step) last_input = x;  // head check
         y = model.forward(x, batch.starts, run);
       }
+      if (recycler) recycler->observe_last_step();
       const nn::YoloLoss loss = nn::yolo_loss(y.values.cast<double>(), truth, geometry);
       y.values = (loss.gradient / static_cast<double>(steps_per_update)).cast<float>();
       if (model.recurrent()) {
@@ -359,6 +371,11 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
     adam.set_learning_rate(lr);
     adam.step();
     ++meta.update;
+    if (recycler && meta.update % o.recycle_dormant_every == 0 && meta.update < updates_total) {
+      // The new weights depend on the seed and the update only (any thread count, any resume).
+      const uint64_t seed = o.seed ^ 0x7265646f5f756e69ULL ^ (static_cast<uint64_t>(meta.update) * 0x9e3779b97f4a7c15ULL);
+      meta.recycles.emplace_back(meta.update, recycler->recycle(adam, seed));
+    }
     rec.update = meta.update;
     rec.windows = meta.step * o.lanes;
     rec.epoch = epoch_at(meta.step);
@@ -388,6 +405,7 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   result.updates = meta.update;
   result.updates_total = updates_total;
   result.finished = finished;
+  result.recycles = meta.recycles;
   if (last_input.sites != nullptr) result.head = head_activity(model, last_input);
   result.config = config;
   result.architecture = arch;

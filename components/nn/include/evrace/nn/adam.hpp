@@ -37,6 +37,11 @@ class Adam {
   // (default: all 1). Not part of the saved state: a resumed run passes them again.
   void set_learning_rate_scales(std::vector<double> scales);
   const std::vector<double>& learning_rate_scales() const { return scales_; }
+  // Index of the parameter named `name` in the constructor's order; -1 if it is not optimised here.
+  int parameter_index(const std::string& name) const;
+  // Zeroes both moments of a block of one parameter (rows x cols from (row, col)): a weight that is
+  // re-initialised starts its statistics afresh. Throws std::out_of_range for a bad block.
+  void reset_moments(int parameter, Eigen::Index row, Eigen::Index col, Eigen::Index rows, Eigen::Index cols);
 
   // Binary state: magic "EVADAM01", u32 version 1, i64 steps, u32 count, then per parameter
   // name (u32 length + bytes), i64 rows, i64 cols, rows*cols doubles m, then v; little-endian.

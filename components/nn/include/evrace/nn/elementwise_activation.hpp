@@ -17,6 +17,8 @@ class ElementwiseActivation : public Layer {
   Tensor backward(const Tensor& grad_output, const RunOptions& run) override;
   void clear_saved() override { saved_.clear(); }
   size_t saved_count() const override { return saved_.size(); }
+  // The output of the latest recorded forward (nullptr if none is saved): what a unit did on it.
+  const Tensor* last_saved() const { return saved_.empty() ? nullptr : &saved_.back(); }
 
  protected:
   explicit ElementwiseActivation(std::string name) : name_(std::move(name)) {}

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "evrace/nn/adam.hpp"
@@ -53,6 +54,7 @@ struct CheckpointMeta {
   std::string mapping;  // "pad" / "resize"
   bool freeze_backbone = false;
   std::string lr_scales;  // --lr-scale as given, "PREFIX=FACTOR" joined by ","; "" for none
+  int64_t recycle_dormant_every = 0;  // --recycle-dormant (updates; 0: off)
   std::vector<std::string> recordings;  // training stems, in data-set order
   // Progress.
   int64_t update = 0;
@@ -60,6 +62,11 @@ struct CheckpointMeta {
   std::vector<LanePosition> positions;
   std::vector<LossRecord> losses;
   std::vector<ValRecord> validation;
+  // --recycle-dormant: per head unit, the windows it fired on since the last recycle, the windows
+  // seen, and each recycle's (update, units recycled).
+  std::vector<int64_t> dormant_fired;
+  int64_t dormant_windows = 0;
+  std::vector<std::pair<int64_t, int64_t>> recycles;
 };
 
 void save_checkpoint(const std::filesystem::path& dir, DetectorModel& model, const nn::Adam& adam,

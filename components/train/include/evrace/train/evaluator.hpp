@@ -37,6 +37,7 @@ struct RecordingScore {
   int64_t scored_windows = 0;
   ApResult result;                         // this recording alone
   std::vector<ScoredDetection> detections;  // for pooling
+  std::vector<SizeBin> sizes;               // recall and precision by box size (sensor px)
 };
 
 struct EvalReport {
@@ -45,6 +46,7 @@ struct EvalReport {
   ApResult overall;                        // AP of the pooled detections of every recording
   double mean_recording_ap = 0.0;          // mean of the per-recording APs (recordings with truth)
   std::map<std::string, ApResult> per_light;  // Table I: by light_group()
+  std::vector<SizeBin> sizes;                 // of all recordings (size_bins())
   int64_t windows = 0;
 };
 

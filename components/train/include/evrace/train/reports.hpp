@@ -14,6 +14,9 @@ namespace evrace::train {
 std::string table_one(const std::vector<EvalReport>& reports);
 // Table II: one row per model: pooled AP, mean per-recording AP, TP, FP, truth boxes, windows.
 std::string table_two(const std::vector<EvalReport>& reports);
+// Per model and box size (size_bins()): truth boxes, recall, detections, precision, at the
+// detection threshold `threshold` (for the heading).
+std::string size_table(const std::vector<EvalReport>& reports, double threshold);
 // Per recording: AP, TP, FP, truth boxes, windows.
 std::string recording_table(const EvalReport& report);
 

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "evrace/nn/models.hpp"
@@ -60,6 +61,10 @@ struct TrainOptions {
   // outputs large (loss about 40); the gradient that shrinks them pushes every fc1 unit below zero
   // and the 1024 ReLUs die (docs/MODEL.md). 0: the model's own initialisation.
   double output_init_std = 0.0;
+  // > 0: every this many updates, the head's hidden units that fired on none of the windows since
+  // the last recycle get fresh incoming and zero outgoing weights (dormant_units.hpp, ReDo). Most
+  // of the 1,024 ReLUs after head.fc1 die during training and never come back by themselves.
+  int64_t recycle_dormant_every = 0;
   uint64_t seed = 1;
   int32_t threads = 2;
   nn::ModelConfig config = nn::ModelConfig::paper();  // ignored when --init fixes it
@@ -103,6 +108,7 @@ struct TrainResult {
   int64_t updates_total = 0;
   bool finished = false;  // false when stopped by stop_after_updates
   HeadActivity head;      // on the last batch, after the last update (eval mode)
+  std::vector<std::pair<int64_t, int64_t>> recycles;  // --recycle-dormant: (update, units recycled)
   nn::ModelConfig config;
   std::string architecture;
   // With freeze_backbone: the feature cache built before the first update.
