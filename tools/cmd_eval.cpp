@@ -31,6 +31,7 @@ struct EvalCli {
   bool reference_compatible = false;
   std::string json;
   std::string pr_png;
+  std::string size_png;
   size_t window_events = 10'000;
   std::string mapping = "pad";
   uint64_t max_windows = 0;
@@ -94,6 +95,10 @@ void run(const EvalCli& c) {
     tr::write_pr_curves(c.pr_png, reports);
     fmt::print("wrote {}\n", c.pr_png);
   }
+  if (!c.size_png.empty()) {
+    tr::write_size_curves(c.size_png, reports, o.confidence_threshold);
+    fmt::print("wrote {}\n", c.size_png);
+  }
 }
 
 }  // namespace
@@ -109,6 +114,7 @@ void register_eval(CLI::App& app) {
                 "Reproduce the reference code: rank by the raw class logit, skip windows without truth");
   cmd->add_option("--json", c->json, "Write the full report (per model, light level and recording) as JSON");
   cmd->add_option("--pr-png", c->pr_png, "Write the precision/recall curves as PNG");
+  cmd->add_option("--size-png", c->size_png, "Write recall and precision by box size as PNG");
   cmd->add_option("--window-events", c->window_events, "Events per window (default 10000)")->check(CLI::PositiveNumber);
   cmd->add_option("--mapping", c->mapping, "Sensor to network plane: pad (default) or resize")
       ->check(CLI::IsMember({"pad", "resize"}));

@@ -171,6 +171,9 @@ TEST_F(EvalFixture, GivenTwoModels_WhenReported_ThenTablesAndJsonCarryEveryModel
   const fs::path png = *dir / "pr.png";
   write_pr_curves(png, reports);
   EXPECT_GT(fs::file_size(png), 1000u);
+  const fs::path sizes_png = *dir / "sizes.png";
+  write_size_curves(sizes_png, reports, 0.3);
+  EXPECT_GT(fs::file_size(sizes_png), 1000u);
 }
 
 }  // namespace

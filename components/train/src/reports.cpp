@@ -185,4 +185,31 @@ void write_pr_curves(const std::filesystem::path& path, const std::vector<EvalRe
   viz::write_line_plot(path, series, o);
 }
 
+void write_size_curves(const std::filesystem::path& path, const std::vector<EvalReport>& reports, double threshold) {
+  std::vector<viz::Series> series;
+  for (const EvalReport& r : reports) {
+    viz::Series recall{r.model + " recall", {}, {}}, precision{r.model + " precision", {}, {}};
+    for (const SizeBin& b : r.sizes) {
+      // The bin's centre; the open last bin is drawn at 1.25 x its lower edge.
+      const double x = std::isinf(b.max_px) ? 1.25 * b.min_px : 0.5 * (b.min_px + b.max_px);
+      recall.x.push_back(x);
+      recall.y.push_back(b.truth_boxes > 0 ? static_cast<double>(b.truth_matched) / static_cast<double>(b.truth_boxes)
+                                           : std::nan(""));
+      precision.x.push_back(x);
+      precision.y.push_back(b.detections > 0 ? static_cast<double>(b.true_positives) / static_cast<double>(b.detections)
+                                             : std::nan(""));
+    }
+    series.push_back(std::move(recall));
+    series.push_back(std::move(precision));
+  }
+  viz::PlotOptions o;
+  o.title = fmt::format("Recall and precision by box size (detections above {:g}, IoU 0.5)", threshold);
+  o.x_label = "box size: sqrt of the area, sensor px (bin centres)";
+  o.y_label = "recall / precision";
+  o.x_min = 0.0;
+  o.y_min = 0.0;
+  o.y_max = 1.02;
+  viz::write_line_plot(path, series, o);
+}
+
 }  // namespace evrace::train

@@ -26,5 +26,8 @@ std::string report_json(const std::vector<EvalReport>& reports, const EvalOption
 
 // One precision/recall curve per model (pooled detections). Throws naming the path on failure.
 void write_pr_curves(const std::filesystem::path& path, const std::vector<EvalReport>& reports);
+// Recall and precision per size bin (size_table's figures), two lines per model. Throws naming the
+// path on failure.
+void write_size_curves(const std::filesystem::path& path, const std::vector<EvalReport>& reports, double threshold);
 
 }  // namespace evrace::train
