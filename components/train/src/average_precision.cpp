@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <string>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace evrace::train {
 

@@ -80,8 +80,12 @@ std::string bin_name(const SizeBin& b) {
   if (std::isinf(b.max_px)) return fmt::format(">={:g}", b.min_px);
   return fmt::format("{:g}-{:g}", b.min_px, b.max_px);
 }
+// part / whole, NaN for an empty bin.
+double share(int64_t part, int64_t whole) {
+  return whole > 0 ? static_cast<double>(part) / static_cast<double>(whole) : std::nan("");
+}
 std::string share_text(int64_t part, int64_t whole) {
-  return whole > 0 ? fmt::format("{:.3f}", static_cast<double>(part) / static_cast<double>(whole)) : "-";
+  return whole > 0 ? fmt::format("{:.3f}", share(part, whole)) : "-";
 }
 }  // namespace
 
@@ -193,11 +197,9 @@ void write_size_curves(const std::filesystem::path& path, const std::vector<Eval
       // The bin's centre; the open last bin is drawn at 1.25 x its lower edge.
       const double x = std::isinf(b.max_px) ? 1.25 * b.min_px : 0.5 * (b.min_px + b.max_px);
       recall.x.push_back(x);
-      recall.y.push_back(b.truth_boxes > 0 ? static_cast<double>(b.truth_matched) / static_cast<double>(b.truth_boxes)
-                                           : std::nan(""));
+      recall.y.push_back(share(b.truth_matched, b.truth_boxes));
       precision.x.push_back(x);
-      precision.y.push_back(b.detections > 0 ? static_cast<double>(b.true_positives) / static_cast<double>(b.detections)
-                                             : std::nan(""));
+      precision.y.push_back(share(b.true_positives, b.detections));
     }
     series.push_back(std::move(recall));
     series.push_back(std::move(precision));

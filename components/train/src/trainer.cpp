@@ -282,7 +282,13 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
     meta.losses = saved.losses;
     meta.validation = saved.validation;
     meta.recycles = saved.recycles;
-    if (recycler) recycler->restore(saved.dormant_fired, saved.dormant_windows);
+    if (recycler) {
+      try {
+        recycler->restore(saved.dormant_fired, saved.dormant_windows);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(fmt::format("{}: {}", (checkpoint_dir / "state.json").string(), e.what()));
+      }
+    }
   } else if (fs::exists(checkpoint_dir)) {
     throw std::runtime_error(fmt::format("{} already exists: pass --resume to continue it, or choose another --out",
                                          checkpoint_dir.string()));
