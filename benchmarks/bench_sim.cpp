@@ -67,15 +67,17 @@ void BM_SimSamplingBound(benchmark::State& state) {
   c.sampling.flow_px_per_sample = static_cast<double>(state.range(0)) / 10.0;
   run_sim(state, c);
 }
-BENCHMARK(BM_SimSamplingBound)->Arg(0)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(30);
+BENCHMARK(BM_SimSamplingBound)->Arg(0)->Arg(5)->Arg(10)->Arg(15)->Arg(20)->Arg(30)->Unit(benchmark::kMillisecond)->Iterations(30);
 
-// Fidelity of the sampling bound: the default path's first 0.3 s at a flow bound of arg / 10 px
+// Fidelity of the sampling bound: the default path's first 0.3 s at a flow bound of arg0 / 10 px
 // against a 0.25 px reference, events counted per pixel, polarity and 5 ms bin. Counters:
 // "misplaced" = sum |count - reference| / reference events (0 = the same events in the same
-// bins), "events_vs_ref" = events / reference events.
-std::vector<evrace::events::Event> first_300ms(double flow_px) {
+// bins), "events_vs_ref" = events / reference events. arg1 = 0 turns the photoreceptor low-pass
+// off (in the run and its reference): what the filter's step adds to the error.
+std::vector<evrace::events::Event> first_300ms(double flow_px, bool filter) {
   SimConfig c;
   c.sampling.flow_px_per_sample = flow_px;
+  if (!filter) c.events.cutoff_hz = 0;
   Simulator sim(c);
   std::vector<evrace::events::Event> ev;
   std::vector<evrace::events::Box> boxes;
@@ -94,10 +96,13 @@ std::vector<int32_t> binned(const std::vector<evrace::events::Event>& ev) {
 }
 
 void BM_SimSamplingFidelity(benchmark::State& state) {
-  static const std::vector<evrace::events::Event> reference = first_300ms(0.25);
-  static const std::vector<int32_t> ref_bins = binned(reference);
+  const bool filter = state.range(1) != 0;
+  static const std::vector<evrace::events::Event> references[2] = {first_300ms(0.25, false),
+                                                                   first_300ms(0.25, true)};
+  const std::vector<evrace::events::Event>& reference = references[filter ? 1 : 0];
+  const std::vector<int32_t> ref_bins = binned(reference);
   std::vector<evrace::events::Event> ev;
-  for (auto _ : state) ev = first_300ms(static_cast<double>(state.range(0)) / 10.0);
+  for (auto _ : state) ev = first_300ms(static_cast<double>(state.range(0)) / 10.0, filter);
   const std::vector<int32_t> bins = binned(ev);
   double diff = 0;
   for (size_t i = 0; i < bins.size(); ++i) diff += std::abs(bins[i] - ref_bins[i]);
@@ -105,7 +110,10 @@ void BM_SimSamplingFidelity(benchmark::State& state) {
   state.counters["events_vs_ref"] =
       static_cast<double>(ev.size()) / static_cast<double>(reference.size());
 }
-BENCHMARK(BM_SimSamplingFidelity)->Arg(5)->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_SimSamplingFidelity)
+    ->ArgsProduct({{5, 10, 15, 20, 30}, {1, 0}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 void BM_SimSpin(benchmark::State& state) {
   SimConfig c;

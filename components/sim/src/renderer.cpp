@@ -103,7 +103,6 @@ Renderer::Renderer(const PinholeCamera& camera, const RenderConfig& config)
   }
   lanes_ = resolve_simd_lanes(config.simd_lanes, "render");
   const size_t n = static_cast<size_t>(camera.width) * camera.height;
-  depth_.resize(n);
   edge_.resize(n);
 }
 
@@ -251,7 +250,8 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
   out.quad.assign(npix, -1);
   out.gate_drawn.assign(scene.gates.size(), 0);
   out.gate_visible.assign(scene.gates.size(), 0);
-  std::fill(depth_.begin(), depth_.end(), 0.0f);
+  // The depth buffer is the frame's own (no copy at the end).
+  out.inverse_depth.assign(npix, 0.0f);
   light_ = static_cast<float>(scene.white_dn * scene.lights.factor(t_s));
   setup_quads(scene, camera_pose(pose, config_.camera_uptilt_rad));
   shades_.resize(scene.quads.size());
@@ -272,7 +272,7 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
     for (int y = f.y0; y <= f.y1 && f.x0 <= f.x1; ++y) {
       const float py = static_cast<float>(y) + 0.5f;
       const size_t row = static_cast<size_t>(y) * static_cast<size_t>(W);
-      float* depth = depth_.data() + row;
+      float* depth = out.inverse_depth.data() + row;
       int16_t* ids = out.quad.data() + row;
       int xa = f.x0, xb = f.x1;
       row_span(f, py, xa, xb);
@@ -290,8 +290,7 @@ void Renderer::draw(const Scene& scene, const Pose& pose, double t_s, Frame& out
     if (gate >= 0) out.gate_drawn[static_cast<size_t>(gate)] += drawn;
   }
 
-  out.max_inverse_depth = kernels::max_value(lanes_, depth_.data(), depth_.size());
-  out.inverse_depth.assign(depth_.begin(), depth_.end());
+  out.max_inverse_depth = kernels::max_value(lanes_, out.inverse_depth.data(), npix);
   if (!shaded) return;
 
   // 2. Shading once per pixel; gate visibility counts.

@@ -89,7 +89,6 @@ class Renderer {
   RenderConfig config_;
   std::vector<QuadForms> forms_;
   std::vector<QuadShade> shades_;
-  std::vector<float> depth_;
   std::vector<uint8_t> edge_;
   float light_ = 1;
   int lanes_ = 1;  // resolved simd_lanes
