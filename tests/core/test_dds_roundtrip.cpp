@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -79,23 +78,31 @@ event_camera_msgs::msg::EventPacket make_packet(std::uint64_t seq, std::size_t b
   return p;
 }
 
-// Fast DDS names its shared-memory segments and port files /dev/shm/fastrtps_*.
-std::set<std::string> shm_files() {
-  std::set<std::string> names;
+// Fast DDS's shared-memory transport opens a port file /dev/shm/fastrtps_port<N> per participant
+// with N one of the domain's RTPS ports (7400 + 250 d and up). Looking for one of this domain's
+// own, rather than counting files, keeps the check true while parallel test processes open and
+// close theirs.
+bool has_shm_port_of_domain(int domain) {
+  const int first = 7400 + 250 * domain;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind("fastrtps_", 0) == 0) names.insert(name);
+    const std::string prefix = "fastrtps_port";
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string digits = name.substr(prefix.size());
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const int port = std::stoi(digits);
+    if (port >= first && port < first + 250) return true;
   }
-  return names;
+  return false;
 }
 
 void round_trip_event_packets(std::string_view writer_profile, std::string_view reader_profile) {
-  const auto shm_before = shm_files();
   Participant sender(options("driver"));
   Participant receiver(options("listener"));
-  EXPECT_GT(shm_files().size(), shm_before.size())
-      << "no shared-memory segment: evrace_participant has no SHM transport";
+  EXPECT_TRUE(has_shm_port_of_domain(test_domain()))
+      << "no shared-memory port of domain " << test_domain()
+      << " in /dev/shm: evrace_participant has no SHM transport";
   Inbox<event_camera_msgs::msg::EventPacket> inbox;
   Subscriber<EventPacketType> sub(
       receiver, "/evrace_test/events", [&](const auto& m) { inbox.push(m); }, reader_profile,
