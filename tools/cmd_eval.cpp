@@ -11,6 +11,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "evrace/detector/detector_model.hpp"
 #include "evrace/nn/allocator_tuning.hpp"
 #include "evrace/nn/models.hpp"
 #include "evrace/train/reports.hpp"
@@ -69,11 +70,7 @@ void run(const EvalCli& c) {
                     progress_mode(c.progress, c.no_progress), stderr, "windows");
     // The numbers of the detector as it runs: its fully connected layers on half weights where
     // the file's weights are halves (components/detector does the same after loading).
-    const auto load = [&] {
-      tr::DetectorModel m = tr::DetectorModel::load(path);
-      if (!c.float_weights) nn::use_half_weights(m.recurrent() ? m.rnn()->head() : m.vgg()->head());
-      return m;
-    };
+    const auto load = [&](int threads) { return detector::load_detector_model(path, threads, !c.float_weights); };
     reports.push_back(tr::evaluate_parallel(load, recordings, o, c.threads, label,
                                             [&](uint64_t done) { bar.update(done); }));
     bar.finish();

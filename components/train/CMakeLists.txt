@@ -6,7 +6,7 @@ add_library(evrace_train STATIC
   src/recording_windows.cpp
   src/feature_cache.cpp
   src/lane_streamer.cpp
-  src/detector_model.cpp
+  src/lane_model.cpp
   src/average_precision.cpp
   src/evaluator.cpp
   src/reports.cpp
@@ -15,5 +15,5 @@ add_library(evrace_train STATIC
   src/dormant_units.cpp
   src/trainer.cpp)
 target_include_directories(evrace_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(evrace_train PUBLIC evrace_events evrace_nn PRIVATE evrace_viz fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(evrace_train PUBLIC evrace_events evrace_nn evrace_detector_core PRIVATE evrace_viz fmt::fmt nlohmann_json::nlohmann_json)
 evrace_warnings(evrace_train)

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "evrace/events/event.hpp"
-#include "evrace/train/detector_model.hpp"
+#include "evrace/train/lane_model.hpp"
 
 namespace evrace::train {
 namespace {
@@ -29,7 +29,7 @@ std::vector<events::Event> random_window(uint32_t seed, int n) {
 }
 
 void expect_rows_equal_single(const std::string& architecture) {
-  DetectorModel batched(architecture, model_preset("tiny"));
+  LaneModel batched(architecture, model_preset("tiny"));
   batched.model().initialize(3);
   const events::PlaneMapping mapping({240, 180});
   std::vector<std::vector<events::Event>> windows;
@@ -43,7 +43,7 @@ void expect_rows_equal_single(const std::string& architecture) {
   nn::RunOptions run;
   const nn::Tensor all = batched.forward(make_batch_input(ptrs, maps), {true, true, true}, run);
   for (size_t l = 0; l < windows.size(); ++l) {
-    DetectorModel single(architecture, model_preset("tiny"));
+    LaneModel single(architecture, model_preset("tiny"));
     single.model().initialize(3);
     const nn::Tensor one = single.forward(make_batch_input({&windows[l]}, {&mapping}), {true}, run);
     ASSERT_EQ(one.values.cols(), all.values.cols());
@@ -71,7 +71,7 @@ void expect_batch_gradient_is_sum_of_lanes(const std::string& architecture, cons
   nn::RunOptions run;
   run.record = true;
   const auto grads_of = [&](const std::vector<size_t>& lanes, const Eigen::MatrixXf& upstream) {
-    DetectorModel m(architecture, model_preset(preset));
+    LaneModel m(architecture, model_preset(preset));
     m.model().initialize(3);
     m.model().zero_grad();
     std::vector<const std::vector<events::Event>*> ptrs;
@@ -100,7 +100,7 @@ void expect_batch_gradient_is_sum_of_lanes(const std::string& architecture, cons
     const auto one = grads_of({l}, upstream);
     for (size_t p = 0; p < sum.size(); ++p) sum[p] += one[p];
   }
-  DetectorModel names(architecture, model_preset(preset));
+  LaneModel names(architecture, model_preset(preset));
   const auto params = names.model().parameters();
   for (size_t p = 0; p < sum.size(); ++p) {
     const float scale = std::max(1.0F, sum[p].cwiseAbs().maxCoeff());
@@ -123,7 +123,7 @@ TEST(BatchEquivalence, GivenThePaperNetwork_WhenBackpropagatedBatched_ThenGradie
 
 // head_activity (detector_model.hpp): the collapse check `evrace train` prints at the end.
 void expect_head_activity_sees_a_collapse(const std::string& architecture) {
-  DetectorModel m(architecture, model_preset("tiny"));
+  LaneModel m(architecture, model_preset("tiny"));
   m.model().initialize(3);
   const events::PlaneMapping mapping({240, 180});
   const auto w0 = random_window(21, 800), w1 = random_window(22, 800);

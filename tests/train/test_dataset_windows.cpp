@@ -71,34 +71,46 @@ ev::Box box_at(uint64_t t, float x) {
   return b;
 }
 
-TEST(WindowLabels, GivenTicksInsideTheWindow_WhenLabelled_ThenOnlyTheTickNearestTheMiddleIsKept) {
+TEST(WindowLabels, GivenSensorTruth_WhenMappedToThePlane_ThenPaddedLikeTheInput) {
   const ev::PlaneMapping mapping({240, 180});
-  const std::vector<ev::Box> boxes{box_at(50, 1), box_at(100, 2), box_at(140, 3), box_at(140, 4), box_at(190, 5),
-                                   box_at(260, 6)};
-  // Window [100, 200]: middle 150, ticks 100, 140, 190 inside -> 140 (two boxes).
-  const auto labels = window_labels(boxes, 100, 200, mapping, 15);
-  ASSERT_EQ(labels.size(), 2u);
+  const auto labels = to_plane(std::vector<ev::Box>{box_at(140, 3)}, mapping);
+  ASSERT_EQ(labels.size(), 1u);
   // Pad mapping: +7 columns, +5 rows; nn::Box is (row, col, height, width).
   EXPECT_FLOAT_EQ(static_cast<float>(labels[0].col), 3 + 7);
   EXPECT_FLOAT_EQ(static_cast<float>(labels[0].row), 10 + 5);
   EXPECT_FLOAT_EQ(static_cast<float>(labels[0].height), 30);
   EXPECT_FLOAT_EQ(static_cast<float>(labels[0].width), 20);
-  EXPECT_FLOAT_EQ(static_cast<float>(labels[1].col), 4 + 7);
 }
 
-TEST(WindowLabels, GivenEquallyNearTicks_WhenLabelled_ThenTheEarlierWins) {
-  const ev::PlaneMapping mapping({240, 180});
-  const std::vector<ev::Box> boxes{box_at(100, 1), box_at(200, 2)};
-  const auto labels = window_labels(boxes, 100, 200, mapping, 15);
-  ASSERT_EQ(labels.size(), 1u);
-  EXPECT_FLOAT_EQ(static_cast<float>(labels[0].col), 1 + 7);
-}
-
-TEST(WindowLabels, GivenNoTickInsideOrMoreThanTheCap_WhenLabelled_ThenEmptyOrCapped) {
-  const ev::PlaneMapping mapping({240, 180});
-  EXPECT_TRUE(window_labels(std::vector<ev::Box>{box_at(50, 1), box_at(300, 2)}, 100, 200, mapping, 15).empty());
-  std::vector<ev::Box> many(20, box_at(150, 1));
-  EXPECT_EQ(window_labels(many, 100, 200, mapping, 15).size(), 15u);
+// Issue 19's defect: windows shorter than the label period between two ticks were labelled empty
+// with the gate in view (a third of the windows of a real-like set). Every window of a recording
+// whose gate is always in view must have its truth.
+TEST(RecordingWindowReader, GivenWindowsShorterThanTheLabelPeriod_WhenRead_ThenEveryWindowHasTheGate) {
+  const fs::path dir = testing::fresh_temp_dir("windows_short");
+  testing::SyntheticOptions o;
+  o.duration_us = 100'000;
+  o.tick_us = 10'000;           // 100 Hz labels
+  o.events_per_tick = 10'000;   // 1 Mev/s: 3,000-event windows last 3 ms
+  testing::write_synthetic_recording(dir, "r", o);
+  const Recording rec = scan_recordings(dir)[0];
+  WindowOptions w;
+  w.window_events = 3'000;
+  RecordingWindowReader reader(rec, w);
+  EXPECT_EQ(reader.label_rule().period_us, 10'000);
+  LabeledWindow win;
+  int windows = 0;
+  while (reader.next(win)) {
+    ++windows;
+    EXPECT_EQ(win.labels.size(), 1u) << "window " << win.index << " [" << win.first_t_us << ", " << win.last_t_us << "]";
+    EXPECT_EQ(win.truth.size(), win.labels.size());
+  }
+  EXPECT_GT(windows, 20);
+  // The old rule, still selectable for re-scoring old figures, labels many of them empty.
+  w.labels = ev::LabelPolicy::Inside;
+  RecordingWindowReader old(rec, w);
+  int empty = 0;
+  while (old.next(win)) empty += win.labels.empty() ? 1 : 0;
+  EXPECT_GT(empty, windows / 3);
 }
 
 TEST(RecordingWindowReader, GivenARecording_WhenRead_ThenFullWindowsOnlyWithLabelsFromTheirTimeSpan) {

@@ -4,7 +4,7 @@
 
 #include "evrace/nn/adam.hpp"
 #include "evrace/nn/random.hpp"
-#include "evrace/train/detector_model.hpp"
+#include "evrace/train/lane_model.hpp"
 #include "evrace/train/dormant_units.hpp"
 
 namespace evrace::train {
@@ -20,7 +20,7 @@ std::vector<events::Event> window_of(uint64_t seed) {
   return w;
 }
 
-nn::Parameter parameter(DetectorModel& m, const std::string& name) {
+nn::Parameter parameter(LaneModel& m, const std::string& name) {
   for (const nn::Parameter& p : m.model().parameters()) {
     if (p.name == name) return p;
   }
@@ -48,7 +48,7 @@ struct DormantFixture : ::testing::Test {
     return model.forward(input(seed), {true, true}, run).values;
   }
 
-  DetectorModel model;
+  LaneModel model;
   events::PlaneMapping mapping;
   std::vector<std::vector<events::Event>> windows;
   nn::Parameter w1, b1, w2;
@@ -126,7 +126,7 @@ TEST_F(DormantFixture, GivenTheSameSeed_WhenRecycledTwice_ThenTheSameWeightsAndA
     recycler.observe_last_step();
     nn::Adam adam(model.model().parameters());
     recycler.recycle(adam, seed);
-    for (const auto& layer : model.rnn()->head().layers()) layer->clear_saved();
+    for (const auto& layer : model.model().head().layers()) layer->clear_saved();
     return nn::Matrix(*w1.value);
   };
   const nn::Matrix a = recycle_with(1), b = recycle_with(1), c = recycle_with(2);

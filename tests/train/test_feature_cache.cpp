@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "evrace/train/dataset.hpp"
-#include "evrace/train/detector_model.hpp"
+#include "evrace/train/lane_model.hpp"
 #include "evrace/train/feature_cache.hpp"
 #include "synthetic_dataset.hpp"
 
@@ -19,10 +19,10 @@ TEST(FeatureCache, GivenRecordings_WhenBuiltAndGathered_ThenEachLaneHoldsItsWind
   ASSERT_EQ(recordings.size(), 2U);
   WindowOptions wo;
   wo.window_events = 2'000;
-  DetectorModel model("recurrent_detector", model_preset("tiny"));
+  LaneModel model("recurrent_detector", model_preset("tiny"));
   model.model().initialize(3);
   nn::ThreadPool pool(2);
-  const FeatureCache cache = FeatureCache::build(*model.rnn(), recordings, wo, &pool, {});
+  const FeatureCache cache = FeatureCache::build(model.model(), recordings, wo, &pool, {});
   EXPECT_EQ(cache.windows(), 6U);
   EXPECT_GT(cache.bytes(), 0U);
 
@@ -33,7 +33,7 @@ TEST(FeatureCache, GivenRecordings_WhenBuiltAndGathered_ThenEachLaneHoldsItsWind
     RecordingWindowReader reader(recordings[r], wo);
     LabeledWindow lw;
     for (uint64_t k = 0; k <= w; ++k) EXPECT_TRUE(reader.next(lw));
-    return model.rnn()->backbone().forward(make_batch_input({&lw.events}, {&reader.mapping()}), nn::RunOptions{});
+    return model.model().backbone().forward(make_batch_input({&lw.events}, {&reader.mapping()}), nn::RunOptions{});
   };
   const nn::Tensor a = alone(1, 2);
   const nn::Tensor b = alone(0, 0);
@@ -51,7 +51,7 @@ TEST(FeatureCache, GivenRecordings_WhenBuiltAndGathered_ThenEachLaneHoldsItsWind
   // A limit below the features' largest size (6 windows x 35 grid sites x 16 channels) fails
   // before any work, with the sizes and the option in the message.
   try {
-    FeatureCache::build(*model.rnn(), recordings, wo, nullptr, {}, 100);
+    FeatureCache::build(model.model(), recordings, wo, nullptr, {}, 100);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
@@ -59,7 +59,7 @@ TEST(FeatureCache, GivenRecordings_WhenBuiltAndGathered_ThenEachLaneHoldsItsWind
     EXPECT_NE(what.find("--freeze-backbone"), std::string::npos) << what;
   }
   // Built again: the same chunks, the same bits.
-  const FeatureCache again = FeatureCache::build(*model.rnn(), recordings, wo, nullptr, {});
+  const FeatureCache again = FeatureCache::build(model.model(), recordings, wo, nullptr, {});
   EXPECT_EQ(again.gather({1, 0}, {2, 0}).values, batch.values);
   try {
     cache.gather({1}, {3});

@@ -48,12 +48,11 @@ TEST(SmokeRecipe, GivenATinyNetworkAndSyntheticGates_WhenTrained_ThenLossFallsAn
   EvalOptions eo;
   eo.windows = o.window;
   const auto test = scan_recordings(data / "test");
-  nn::ThreadPool pool(2);
-  DetectorModel untrained("sparse_vgg", o.config);
+  LaneModel untrained("sparse_vgg", o.config);
   untrained.model().initialize(o.seed);
-  const EvalReport before = evaluate(untrained, test, eo, &pool, "untrained");
-  DetectorModel trained = DetectorModel::load(o.out / "model.evnn");
-  const EvalReport after = evaluate(trained, test, eo, &pool, "trained");
+  detector::DetectorModel untrained_detector(untrained.model(), 2, "untrained");
+  const EvalReport before = evaluate(untrained_detector, test, eo, "untrained");
+  const EvalReport after = evaluate(*detector::load_detector_model(o.out / "model.evnn", 2), test, eo, "trained");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("smoke recipe: loss %.4f -> %.4f, AP %.3f -> %.3f (TP %lld FP %lld), %.1f s\n", first, last,
               std::isnan(before.overall.ap) ? 0.0 : before.overall.ap, after.overall.ap,

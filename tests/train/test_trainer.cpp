@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "evrace/nn/model_file.hpp"
-#include "evrace/train/detector_model.hpp"
+#include "evrace/train/lane_model.hpp"
 #include "evrace/train/trainer.hpp"
 #include "synthetic_dataset.hpp"
 
@@ -107,8 +107,8 @@ TEST_F(TrainerFixture, GivenLrScales_WhenTrained_ThenOnlyTheScaledLayersMoveDiff
   head.lr_scales = {{"head.fc1", 0.1}};
   run_training(plain), run_training(ones), run_training(head);
   EXPECT_EQ(slurp(plain.out / "model.evnn"), slurp(ones.out / "model.evnn"));
-  DetectorModel p = DetectorModel::load(plain.out / "model.evnn");
-  DetectorModel h = DetectorModel::load(head.out / "model.evnn");
+  LaneModel p = LaneModel::load(plain.out / "model.evnn");
+  LaneModel h = LaneModel::load(head.out / "model.evnn");
   const auto a = p.model().parameters();
   const auto b = h.model().parameters();
   ASSERT_EQ(a.size(), b.size());
@@ -149,8 +149,8 @@ TEST_F(TrainerFixture, GivenOutputInitStd_WhenTrainingFromScratch_ThenOnlyTheOut
   o.learning_rate = 1e-12;  // one update that moves nothing measurable
   o.windows = o.lanes;
   ASSERT_TRUE(run_training(o).finished);
-  DetectorModel trained = DetectorModel::load(o.out / "model.evnn");
-  DetectorModel fresh("sparse_vgg", o.config);
+  LaneModel trained = LaneModel::load(o.out / "model.evnn");
+  LaneModel fresh("sparse_vgg", o.config);
   fresh.model().initialize(o.seed);
   const auto a = trained.model().parameters();
   const auto b = fresh.model().parameters();
@@ -246,7 +246,7 @@ TEST_F(TrainerFixture, GivenLrScales_WhenResumed_ThenTheSameScalesContinueExactl
 TEST_F(TrainerFixture, GivenDeadHeadUnits_WhenTrainedWithRecycling_ThenTheyComeBackAndResumeIsExact) {
   const fs::path init = testing::fresh_temp_dir("recycle_init") / "init.evnn";
   {
-    DetectorModel m("recurrent_detector", model_preset("tiny"));
+    LaneModel m("recurrent_detector", model_preset("tiny"));
     m.model().initialize(8);
     for (const nn::Parameter& p : m.model().parameters()) {
       if (p.name == "head.fc1.bias") (*p.value)(0, 3) = (*p.value)(0, 7) = -1e6F;
@@ -254,7 +254,7 @@ TEST_F(TrainerFixture, GivenDeadHeadUnits_WhenTrainedWithRecycling_ThenTheyComeB
     nn::save_model(init, m.model());
   }
   auto bias3 = [](const fs::path& model) {
-    DetectorModel m = DetectorModel::load(model);
+    LaneModel m = LaneModel::load(model);
     for (const nn::Parameter& p : m.model().parameters()) {
       if (p.name == "head.fc1.bias") return (*p.value)(0, 3);
     }
@@ -353,8 +353,8 @@ TEST_F(TrainerFixture, GivenTheStages_WhenChained_ThenWeightsCarryOverAndAFrozen
   s3.freeze_backbone = true;
   const TrainResult r3 = run_training(s3);
   EXPECT_EQ(r3.architecture, "recurrent_detector");
-  DetectorModel before = DetectorModel::load(s2.out / "model.evnn");
-  DetectorModel after = DetectorModel::load(s3.out / "model.evnn");
+  LaneModel before = LaneModel::load(s2.out / "model.evnn");
+  LaneModel after = LaneModel::load(s3.out / "model.evnn");
   auto find = [](nn::Model& m, const std::string& name) {
     for (const nn::Parameter& p : m.parameters())
       if (p.name == name) return *p.value;
@@ -392,8 +392,8 @@ TEST_F(TrainerFixture, GivenAFrozenBackbone_WhenTrainedAndResumed_ThenTheBackbon
   EXPECT_EQ(last_done, last_total);
   EXPECT_EQ(calls, 4U);  // one chunk per recording
 
-  DetectorModel before = DetectorModel::load(src.out / "model.evnn");
-  DetectorModel after = DetectorModel::load(full.out / "model.evnn");
+  LaneModel before = LaneModel::load(src.out / "model.evnn");
+  LaneModel after = LaneModel::load(full.out / "model.evnn");
   const auto pa = before.model().parameters();
   const auto pb = after.model().parameters();
   int backbone = 0;

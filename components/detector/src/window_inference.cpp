@@ -42,7 +42,7 @@ std::vector<SensorDetection> to_sensor(const std::vector<nn::Detection>& plane,
     const float y1 = std::clamp(s.y + s.h, 0.0f, height);
     if (!(x1 > x0) || !(y1 > y0)) continue;  // entirely in the padding
     out.push_back({x0, y0, x1 - x0, y1 - y0, static_cast<float>(d.score),
-                   static_cast<uint32_t>(d.class_id)});
+                   static_cast<uint32_t>(d.class_id), static_cast<float>(d.class_logit)});
   }
   return out;
 }

@@ -183,6 +183,23 @@ Tensor SparseVgg::backward(const Tensor& grad_output, const RunOptions& run) {
   return backbone_.backward(head_.backward(grad_output, run), run);
 }
 
+Tensor SparseVgg::forward(const Tensor& input, RecurrentState& /*state*/, const RunOptions& run) {
+  return forward(input, run);
+}
+
+std::vector<Tensor> SparseVgg::backward(const std::vector<Tensor>& grad_outputs, const RunOptions& run) {
+  if (grad_outputs.size() != 1) {
+    throw std::invalid_argument("sparse_vgg backward: one recorded step at a time, got " +
+                                std::to_string(grad_outputs.size()) + " output gradients");
+  }
+  return {backward(grad_outputs[0], run)};
+}
+
+Tensor SparseVgg::head_input(const Tensor& input, const RecurrentState& /*state*/, const RunOptions& run) {
+  if (run.record) throw std::logic_error("sparse_vgg head_input: eval mode only (run.record is set)");
+  return backbone_.forward(input, run);
+}
+
 std::vector<Parameter> SparseVgg::parameters() {
   std::vector<Parameter> p = backbone_.parameters();
   for (Parameter& q : head_.parameters()) p.push_back(q);
@@ -249,6 +266,14 @@ Tensor RecurrentDetector::forward_features(const Tensor& features, RecurrentStat
                                 " x " + std::to_string(config_.grid_cols()));
   }
   return gru_and_head(features, state, run, false);
+}
+
+Tensor RecurrentDetector::head_input(const Tensor& input, const RecurrentState& state, const RunOptions& run) {
+  if (run.record) throw std::logic_error("recurrent_detector head_input: eval mode only (run.record is set)");
+  // The new hidden state is the head's input; `state` itself is not touched.
+  const Tensor x = backbone_.forward(input, run);
+  const Tensor h = state.empty() ? gru_.zero_state(x) : state.h;
+  return gru_.step(x, h, run);
 }
 
 Tensor RecurrentDetector::gru_and_head(const Tensor& x, RecurrentState& state, const RunOptions& run,
@@ -369,31 +394,28 @@ void DenseVgg::clear_saved() { layers_.clear_saved(); }
 
 // ---- stage 3 ----
 
-void carry_over_weights(SparseVgg& from, RecurrentDetector& to) {
+Tensor WindowNetwork::forward_features(const Tensor& /*features*/, RecurrentState& /*state*/,
+                                       const RunOptions& /*run*/) {
+  throw std::logic_error(architecture() + ": no separate step from backbone features (has_feature_step() is false)");
+}
+
+void carry_over_weights(Model& from, Model& to) {
   std::map<std::string, Matrix*> target;
   for (Parameter& p : to.parameters()) target[p.name] = p.value;
   for (Buffer& b : to.buffers()) target[b.name] = b.value;
   const auto copy = [&](const std::string& name, const Matrix& value) {
     auto it = target.find(name);
-    if (it == target.end()) throw std::invalid_argument("carry-over: recurrent detector has no tensor " + name);
+    if (it == target.end()) throw std::invalid_argument("carry-over: " + to.architecture() + " has no tensor " + name);
     if (it->second->rows() != value.rows() || it->second->cols() != value.cols()) {
       throw std::invalid_argument("carry-over: tensor " + name + " is " + std::to_string(value.rows()) + " x " +
-                                  std::to_string(value.cols()) + " in the sparse VGG but " +
+                                  std::to_string(value.cols()) + " in the " + from.architecture() + " but " +
                                   std::to_string(it->second->rows()) + " x " +
-                                  std::to_string(it->second->cols()) + " in the recurrent detector");
+                                  std::to_string(it->second->cols()) + " in the " + to.architecture());
     }
     *it->second = value;
   };
   for (Parameter& p : from.parameters()) copy(p.name, *p.value);
   for (Buffer& b : from.buffers()) copy(b.name, *b.value);
-}
-
-std::unique_ptr<Model> make_model(const std::string& architecture, const ModelConfig& config) {
-  if (architecture == "recurrent_detector") return std::make_unique<RecurrentDetector>(config);
-  if (architecture == "sparse_vgg") return std::make_unique<SparseVgg>(config);
-  if (architecture == "dense_vgg") return std::make_unique<DenseVgg>(config);
-  throw std::invalid_argument("unknown architecture '" + architecture +
-                              "' (recurrent_detector, sparse_vgg, dense_vgg)");
 }
 
 }  // namespace evrace::nn

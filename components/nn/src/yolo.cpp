@@ -83,7 +83,8 @@ std::vector<Detection> decode(const float* sample, int64_t size, const YoloGeome
         const double bottom = std::clamp(b.row + b.height, 0.0, static_cast<double>(g.plane_rows));
         const double right = std::clamp(b.col + b.width, 0.0, static_cast<double>(g.plane_cols));
         if (bottom <= top || right <= left) continue;
-        candidates.push_back({{top, left, bottom - top, right - left}, score, 0});
+        candidates.push_back(
+            {{top, left, bottom - top, right - left}, score, 0, sample[channel_index(g, r, c, 10)]});
       }
   return non_maximum_suppression(std::move(candidates), options.nms_iou_threshold);
 }

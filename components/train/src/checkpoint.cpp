@@ -138,7 +138,7 @@ json meta_json(const CheckpointMeta& m) {
 
 }  // namespace
 
-void save_checkpoint(const fs::path& dir, DetectorModel& model, const nn::Adam& adam, const CheckpointMeta& meta) {
+void save_checkpoint(const fs::path& dir, LaneModel& model, const nn::Adam& adam, const CheckpointMeta& meta) {
   const fs::path partial = dir.string() + ".partial";
   fs::remove_all(partial);
   fs::create_directories(partial);
@@ -223,7 +223,7 @@ void check_resumable(const CheckpointMeta& saved, const CheckpointMeta& now, con
   differ("recordings", json(saved.recordings).dump(), json(now.recordings).dump());
 }
 
-void load_checkpoint_state(const fs::path& dir, DetectorModel& model, nn::Adam& adam) {
+void load_checkpoint_state(const fs::path& dir, LaneModel& model, nn::Adam& adam) {
   nn::load_model(dir / "model.evnn", model.model());
   const fs::path adam_path = dir / "adam.bin";
   std::ifstream f(adam_path, std::ios::binary);

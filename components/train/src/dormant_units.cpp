@@ -13,10 +13,7 @@ namespace evrace::train {
 
 namespace {
 
-nn::Sequential& head_of(DetectorModel& model) {
-  if (model.vgg()) return model.vgg()->head();
-  return model.rnn()->head();
-}
+nn::Sequential& head_of(LaneModel& model) { return model.model().head(); }
 
 nn::Parameter find_parameter(nn::Sequential& head, const std::string& name) {
   for (const nn::Parameter& p : head.parameters()) {
@@ -27,7 +24,7 @@ nn::Parameter find_parameter(nn::Sequential& head, const std::string& name) {
 
 }  // namespace
 
-DormantUnitRecycler::DormantUnitRecycler(DetectorModel& model) {
+DormantUnitRecycler::DormantUnitRecycler(LaneModel& model) {
   nn::Sequential& head = head_of(model);
   for (const auto& layer : head.layers()) {
     if (const auto* relu = dynamic_cast<const nn::ReLU*>(layer.get())) {

@@ -7,17 +7,11 @@
 #include <mutex>
 #include <thread>
 
+#include "evrace/detector/window_inference.hpp"
+
 namespace evrace::train {
 
 namespace {
-
-nn::Box to_sensor(const nn::Box& b, const events::PlaneMapping& mapping) {
-  const events::PixelBox s = mapping.plane_to_sensor({static_cast<float>(b.col), static_cast<float>(b.row),
-                                                      static_cast<float>(b.width), static_cast<float>(b.height)});
-  return {s.y, s.x, s.h, s.w};
-}
-
-double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
 ApResult pool(const std::vector<const RecordingScore*>& scores) {
   std::vector<ScoredDetection> all;
@@ -29,75 +23,57 @@ ApResult pool(const std::vector<const RecordingScore*>& scores) {
   return average_precision(std::move(all), truth);
 }
 
-}  // namespace
-
-std::vector<nn::Detection> decode_ranked(const float* sample, const nn::YoloGeometry& g, const EvalOptions& options,
-                                         std::vector<double>& rank_scores) {
-  rank_scores.clear();
-  if (!options.reference_compatible) {
-    std::vector<nn::Detection> d =
-        nn::decode(sample, g.outputs(), g, {options.confidence_threshold, options.nms_iou_threshold});
-    for (const nn::Detection& x : d) rank_scores.push_back(x.score);
-    return d;
+// Truth boxes clipped to the sensor as the detector clips its boxes; boxes with nothing left
+// inside are not truth.
+std::vector<nn::Box> sensor_truth(const std::vector<events::Box>& truth, events::Resolution sensor) {
+  const double width = sensor.width;
+  const double height = sensor.height;
+  std::vector<nn::Box> out;
+  for (const events::Box& t : truth) {
+    const double x0 = std::clamp<double>(t.x, 0.0, width);
+    const double y0 = std::clamp<double>(t.y, 0.0, height);
+    const double x1 = std::clamp<double>(static_cast<double>(t.x) + t.w, 0.0, width);
+    const double y1 = std::clamp<double>(static_cast<double>(t.y) + t.h, 0.0, height);
+    if (x1 > x0 && y1 > y0) out.push_back({y0, x0, y1 - y0, x1 - x0});
   }
-  // The same threshold, crop and NMS as nn::decode; the candidate's index rides in class_id
-  // through the NMS so each survivor finds its class logit again.
-  std::vector<nn::Detection> candidates;
-  std::vector<double> logits;
-  for (int32_t r = 0; r < g.grid_rows; ++r)
-    for (int32_t c = 0; c < g.grid_cols; ++c)
-      for (int32_t j = 0; j < nn::YoloGeometry::kBoxes; ++j) {
-        const float* cell = sample + (r * g.grid_cols + c) * nn::YoloGeometry::kCellChannels;
-        const double score = sigmoid(cell[8 + j]);
-        if (!(score > options.confidence_threshold)) continue;
-        const nn::Box b = nn::decode_box(sample, g, r, c, j);
-        const double top = std::clamp(b.row, 0.0, static_cast<double>(g.plane_rows));
-        const double left = std::clamp(b.col, 0.0, static_cast<double>(g.plane_cols));
-        const double bottom = std::clamp(b.row + b.height, 0.0, static_cast<double>(g.plane_rows));
-        const double right = std::clamp(b.col + b.width, 0.0, static_cast<double>(g.plane_cols));
-        if (bottom <= top || right <= left) continue;
-        candidates.push_back({{top, left, bottom - top, right - left}, score, static_cast<int32_t>(logits.size())});
-        logits.push_back(cell[10]);
-      }
-  std::vector<nn::Detection> kept = nn::non_maximum_suppression(std::move(candidates), options.nms_iou_threshold);
-  for (nn::Detection& d : kept) {
-    rank_scores.push_back(logits[static_cast<size_t>(d.class_id)]);
-    d.class_id = 0;
-  }
-  return kept;
+  return out;
 }
 
-namespace {
-
-// One recording from its start (recurrent state reset), every window in order.
-RecordingScore score_recording(DetectorModel& model, const Recording& rec, const EvalOptions& options,
-                               const nn::RunOptions& run, const std::function<void()>& window_done) {
-  const nn::YoloGeometry g = model.geometry();
+// One recording from its start (state reset), every window in order, through the detector's path.
+RecordingScore score_recording(detector::DetectorModel& model, const Recording& rec, const EvalOptions& options,
+                               const std::function<void()>& window_done) {
   RecordingWindowReader reader(rec, options.windows);
+  detector::WindowInference inference(model, options.windows.mapping,
+                                      {options.confidence_threshold, options.nms_iou_threshold});
   RecordingScore score;
   score.sizes = size_bins();
   score.stem = rec.stem;
   score.light = rec.light;
   LabeledWindow w;
-  std::vector<double> ranks;
-  bool first = true;
+  detector::WindowJob job;
+  job.sensor = reader.mapping().sensor();
   while ((options.max_windows_per_recording == 0 ||
           static_cast<uint64_t>(score.windows) < options.max_windows_per_recording) &&
          reader.next(w)) {
-    const nn::Tensor x = make_batch_input({&w.events}, {&reader.mapping()});
-    const nn::Tensor y = model.forward(x, {first}, run);
-    first = false;
+    job.events = std::move(w.events);
+    job.index = w.index;
+    job.first_t_ns = w.first_t_us * 1000;
+    job.last_t_ns = w.last_t_us * 1000;
+    job.reset_before = score.windows == 0;
+    const detector::WindowResult result = inference.run(job);
     ++score.windows;
     if (window_done) window_done();
     // Reference: a window without truth is never scored (the state still advances).
-    if (options.reference_compatible && w.labels.empty()) continue;
+    if (options.reference_compatible && w.truth.empty()) continue;
     ++score.scored_windows;
-    std::vector<nn::Detection> dets = decode_ranked(y.values.row(0).data(), g, options, ranks);
-    std::vector<nn::Box> boxes, truth;
-    for (const nn::Detection& d : dets) boxes.push_back(to_sensor(d.box, reader.mapping()));
-    for (const nn::Box& t : w.labels) {
-      if (t.height > 0 && t.width > 0) truth.push_back(to_sensor(t, reader.mapping()));
+    std::vector<nn::Box> boxes;
+    std::vector<double> ranks;
+    for (const detector::SensorDetection& d : result.detections) {
+      boxes.push_back({d.y, d.x, d.h, d.w});
+      // The reference ranked by the raw class logit, evrace by the confidence.
+      ranks.push_back(options.reference_compatible ? static_cast<double>(d.class_logit) : static_cast<double>(d.score));
     }
+    const std::vector<nn::Box> truth = sensor_truth(w.truth, job.sensor);
     std::vector<ScoredDetection> matched = match_detections(boxes, ranks, truth, options.match_iou_threshold);
     tally_sizes(score.sizes, boxes, matched, truth);
     score.detections.insert(score.detections.end(), matched.begin(), matched.end());
@@ -135,15 +111,14 @@ EvalReport summarize(std::vector<RecordingScore> scores, const std::string& labe
 
 }  // namespace
 
-EvalReport evaluate(DetectorModel& model, const std::vector<Recording>& recordings, const EvalOptions& options,
-                    nn::ThreadPool* pool_ptr, const std::string& label, const std::function<void(uint64_t)>& progress) {
-  const nn::RunOptions run{false, false, pool_ptr};
+EvalReport evaluate(detector::DetectorModel& model, const std::vector<Recording>& recordings,
+                    const EvalOptions& options, const std::string& label, const std::function<void(uint64_t)>& progress) {
   uint64_t done = 0;
   const std::function<void()> window_done = [&] {
     if (progress) progress(++done);
   };
   std::vector<RecordingScore> scores;
-  for (const Recording& rec : recordings) scores.push_back(score_recording(model, rec, options, run, window_done));
+  for (const Recording& rec : recordings) scores.push_back(score_recording(model, rec, options, window_done));
   return summarize(std::move(scores), label);
 }
 
@@ -151,16 +126,16 @@ int evaluation_workers(int threads, size_t recordings) {
   return static_cast<int>(std::max<size_t>(1, std::min(static_cast<size_t>(std::max(threads, 1)), recordings)));
 }
 
-EvalReport evaluate_parallel(const std::function<DetectorModel()>& make_model, const std::vector<Recording>& recordings,
+EvalReport evaluate_parallel(const DetectorFactory& make_model, const std::vector<Recording>& recordings,
                              const EvalOptions& options, int threads, const std::string& label,
                              const std::function<void(uint64_t)>& progress) {
   const int workers = evaluation_workers(threads, recordings.size());
   const int engine_threads = std::max(1, threads / workers);
   // The models are built here, one after the other (loading reads the file); the workers only
   // run them.
-  std::vector<DetectorModel> models;
+  std::vector<std::unique_ptr<detector::DetectorModel>> models;
   models.reserve(static_cast<size_t>(workers));
-  for (int k = 0; k < workers; ++k) models.push_back(make_model());
+  for (int k = 0; k < workers; ++k) models.push_back(make_model(engine_threads));
   std::vector<RecordingScore> scores(recordings.size());
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
@@ -174,10 +149,8 @@ EvalReport evaluate_parallel(const std::function<DetectorModel()>& make_model, c
   std::vector<std::exception_ptr> errors(static_cast<size_t>(workers));
   auto work = [&](int k) {
     try {
-      nn::ThreadPool engine(engine_threads);
-      const nn::RunOptions run{false, false, &engine};
       for (size_t i = next++; i < recordings.size() && !failed; i = next++) {
-        scores[i] = score_recording(models[static_cast<size_t>(k)], recordings[i], options, run, window_done);
+        scores[i] = score_recording(*models[static_cast<size_t>(k)], recordings[i], options, window_done);
       }
     } catch (...) {
       errors[static_cast<size_t>(k)] = std::current_exception();

@@ -6,7 +6,7 @@
 
 #include <fmt/core.h>
 
-#include "evrace/train/detector_model.hpp"
+#include "evrace/train/lane_model.hpp"
 
 namespace evrace::train {
 
@@ -26,7 +26,7 @@ uint64_t available_memory_bytes() {
 
 }  // namespace
 
-FeatureCache FeatureCache::build(nn::RecurrentDetector& model, const std::vector<Recording>& recordings,
+FeatureCache FeatureCache::build(nn::WindowNetwork& model, const std::vector<Recording>& recordings,
                                  const WindowOptions& options, nn::ThreadPool* pool,
                                  const std::function<void(uint64_t, uint64_t)>& progress, uint64_t limit_bytes) {
   FeatureCache cache;

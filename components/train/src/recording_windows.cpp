@@ -28,29 +28,11 @@ std::vector<ev::Box> sorted_boxes(const Recording& recording) {
 
 }  // namespace
 
-std::vector<nn::Box> window_labels(std::span<const ev::Box> boxes, int64_t first_t_us, int64_t last_t_us,
-                                   const ev::PlaneMapping& mapping, size_t max_labels) {
+std::vector<nn::Box> to_plane(std::span<const ev::Box> truth, const ev::PlaneMapping& mapping) {
   std::vector<nn::Box> out;
-  if (last_t_us < first_t_us || first_t_us < 0) return out;
-  const uint64_t lo = static_cast<uint64_t>(first_t_us);
-  const uint64_t hi = static_cast<uint64_t>(last_t_us);
-  auto begin = std::lower_bound(boxes.begin(), boxes.end(), lo, [](const ev::Box& b, uint64_t t) { return b.t_us < t; });
-  auto end = std::upper_bound(begin, boxes.end(), hi, [](uint64_t t, const ev::Box& b) { return t < b.t_us; });
-  if (begin == end) return out;
-  // Twice the distance to the middle, in integers: |2 t - (first + last)|.
-  const int64_t mid2 = first_t_us + last_t_us;
-  uint64_t best_t = begin->t_us;
-  int64_t best_d = INT64_MAX;
-  for (auto it = begin; it != end; ++it) {
-    const int64_t d = std::abs(2 * static_cast<int64_t>(it->t_us) - mid2);
-    if (d < best_d) {
-      best_d = d;
-      best_t = it->t_us;
-    }
-  }
-  for (auto it = begin; it != end && out.size() < max_labels; ++it) {
-    if (it->t_us != best_t) continue;
-    const ev::PixelBox p = mapping.sensor_to_plane({it->x, it->y, it->w, it->h});
+  out.reserve(truth.size());
+  for (const ev::Box& b : truth) {
+    const ev::PixelBox p = mapping.sensor_to_plane({b.x, b.y, b.w, b.h});
     out.push_back({p.y, p.x, p.h, p.w});
   }
   return out;
@@ -77,6 +59,9 @@ RecordingWindowReader::RecordingWindowReader(const Recording& recording, const W
       reader_(ev::open_reader(recording.events)),
       mapping_(sensor_of(*reader_), options.mapping),
       boxes_(sorted_boxes(recording)) {
+  rule_.policy = options.labels;
+  rule_.period_us = ev::label_period_us(boxes_);
+  rule_.max_labels = options.max_labels;
   if (options.window_events == 0) throw std::invalid_argument("window_events must be at least 1");
 }
 
@@ -99,7 +84,8 @@ bool RecordingWindowReader::next(LabeledWindow& out) {
   buffer_pos_ += options_.window_events;
   out.first_t_us = out.events.front().t_ns / 1000;
   out.last_t_us = out.events.back().t_ns / 1000;
-  out.labels = window_labels(boxes_, out.first_t_us, out.last_t_us, mapping_, options_.max_labels);
+  out.truth = ev::window_truth(boxes_, out.first_t_us, out.last_t_us, rule_);
+  out.labels = to_plane(out.truth, mapping_);
   out.index = windows_read_++;
   return true;
 }

@@ -8,6 +8,7 @@
 
 #include <fmt/core.h>
 
+#include "evrace/detector/detector_model.hpp"
 #include "evrace/nn/model_file.hpp"
 #include "evrace/nn/random.hpp"
 #include "evrace/nn/yolo.hpp"
@@ -63,8 +64,8 @@ bool is_backbone(const std::string& name) { return name.rfind("block", 0) == 0 |
 
 std::string mapping_name(events::PlaneMapping::Mode m) { return m == events::PlaneMapping::Mode::Pad ? "pad" : "resize"; }
 
-ValRecord validate(DetectorModel& model, const std::vector<Recording>& val, const TrainOptions& o, nn::ThreadPool& pool,
-                   int64_t update, double epoch) {
+ValRecord validate(LaneModel& model, const std::vector<Recording>& val, const TrainOptions& o, int64_t update,
+                   double epoch) {
   EvalOptions eo;
   eo.windows = o.window;
   eo.max_windows_per_recording = o.val_max_windows;
@@ -76,18 +77,19 @@ ValRecord validate(DetectorModel& model, const std::vector<Recording>& val, cons
     const fs::path copy = o.out / "val_model.evnn.partial";
     nn::save_model(copy, model.model());
     try {
-      r = evaluate_parallel([&copy] { return DetectorModel::load(copy); }, val, eo, o.threads, "val");
+      // fp32 weights, as the model is trained (no half copies): the same bits as the one-thread path.
+      r = evaluate_parallel([&copy](int threads) { return detector::load_detector_model(copy, threads, false); }, val,
+                            eo, o.threads, "val");
     } catch (...) {
       fs::remove(copy);  // a corrupt val recording: the error goes on, the copy does not stay behind
       throw;
     }
     fs::remove(copy);
   } else {
-    // Evaluation runs the network with its own state; the training lanes' state is put back after.
-    const nn::RecurrentState kept = model.state();
-    model.state().reset();
-    r = evaluate(model, val, eo, &pool, "val");
-    model.state() = kept;
+    // The detector's path on the trained network itself, with a state of its own (the training
+    // lanes' state is not touched).
+    detector::DetectorModel view(model.model(), o.threads, "val");
+    r = evaluate(view, val, eo, "val");
   }
   return {update, epoch, r.overall.ap, r.overall.true_positives, r.overall.false_positives};
 }
@@ -215,7 +217,7 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
     config = header.config;
     init_arch = header.architecture;
   }
-  DetectorModel model(arch, config);
+  LaneModel model(arch, config);
   model.model().initialize(o.seed);
   if (init.empty()) {
     if (o.output_init_std > 0.0) {
@@ -226,8 +228,8 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
     }
   } else {
     if (init_arch != arch) {
-      DetectorModel source = DetectorModel::load(init);
-      nn::carry_over_weights(*source.vgg(), *model.rnn());
+      LaneModel source = LaneModel::load(init);
+      nn::carry_over_weights(source.model(), model.model());
     } else {
       nn::load_model(init, model.model());
     }
@@ -317,7 +319,7 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   double cache_seconds = 0.0;
   if (info.recurrent && o.freeze_backbone) {
     const auto t0 = std::chrono::steady_clock::now();
-    cache = FeatureCache::build(*model.rnn(), recordings, o.window, &pool, o.caching_progress);
+    cache = FeatureCache::build(model.model(), recordings, o.window, &pool, o.caching_progress);
     cache_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
@@ -392,14 +394,14 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
                 rec.total, rec.epoch});
     }
     if (!val.empty() && rec.epoch >= next_val_epoch) {
-      meta.validation.push_back(validate(model, val, o, pool, meta.update, rec.epoch));
+      meta.validation.push_back(validate(model, val, o, meta.update, rec.epoch));
       next_val_epoch = std::floor(rec.epoch) + 1.0;
     }
     if (o.checkpoint_every > 0 && meta.update % o.checkpoint_every == 0) save();
   }
   const bool finished = !stopped;
   if (finished && !val.empty() && (meta.validation.empty() || meta.validation.back().update != meta.update)) {
-    meta.validation.push_back(validate(model, val, o, pool, meta.update, epoch_at(meta.step)));
+    meta.validation.push_back(validate(model, val, o, meta.update, epoch_at(meta.step)));
   }
   save();
   write_loss_png(o.out / "loss.png", meta.losses);

@@ -23,6 +23,7 @@ struct SensorDetection {
   float h = 0;
   float score = 0;
   uint32_t class_id = 0;  // 0 = gate
+  float class_logit = 0;  // the cell's raw class logit (the reference's ranking, evrace eval)
 };
 
 struct WindowResult {

@@ -104,29 +104,6 @@ class Model {
   int64_t parameter_count();
 };
 
-// Input [batch x in] sparse on the rows x cols plane -> dense [batch x outputs].
-class SparseVgg : public Model {
- public:
-  explicit SparseVgg(ModelConfig config = ModelConfig::paper());
-  std::string architecture() const override { return "sparse_vgg"; }
-  const ModelConfig& config() const override { return config_; }
-  Tensor forward(const Tensor& input, const RunOptions& run);
-  // Gradient of the most recent recorded forward; returns the input gradient.
-  Tensor backward(const Tensor& grad_output, const RunOptions& run);
-  std::vector<Parameter> parameters() override;
-  std::vector<Buffer> buffers() override;
-  void initialize(uint64_t seed) override;
-  void clear_saved() override;
-
-  Sequential& backbone() { return backbone_; }
-  Sequential& head() { return head_; }
-
- private:
-  ModelConfig config_;
-  Sequential backbone_;  // blocks 1-5 + reduce conv + BNReLU
-  Sequential head_;      // sparse-to-dense, fc1, ReLU, fc2
-};
-
 // The hidden state of every lane (sample index of the batch): one sparse tensor on the grid,
 // 256 channels; a lane with no active site is the zero state. Lanes are independent.
 struct RecurrentState {
@@ -137,33 +114,91 @@ struct RecurrentState {
   void reset() { h = Tensor{}; }
 };
 
-class RecurrentDetector : public Model {
+// A network that detects gates window by window, the interface every detector, trainer and tool
+// uses (no one casts to a concrete network): one sparse window per lane in (batch index = lane),
+// the YOLO outputs per lane out ([lanes x grid cells * 11]), with a state per lane carried from
+// window to window (a feed-forward network leaves it empty). A new architecture is one class
+// implementing this plus one line in architectures.cpp (architecture_registry.hpp).
+class WindowNetwork : public Model {
+ public:
+  // One window per lane; updates `state` (an empty state is the zero state). With run.record the
+  // step is saved for backward().
+  virtual Tensor forward(const Tensor& input, RecurrentState& state, const RunOptions& run) = 0;
+  // Back-propagates every recorded step, most recent first (grad_outputs[t] for step t in forward
+  // order); returns the input gradients in forward order. A stateless network takes one step.
+  virtual std::vector<Tensor> backward(const std::vector<Tensor>& grad_outputs, const RunOptions& run) = 0;
+  // The input of the head for this window (eval mode, nothing recorded, `state` not changed):
+  // for diagnostics of the head's hidden units.
+  virtual Tensor head_input(const Tensor& input, const RecurrentState& state, const RunOptions& run) = 0;
+  // True when the outputs depend on earlier windows (the state is used).
+  virtual bool stateful() const = 0;
+  virtual Sequential& backbone() = 0;
+  virtual Sequential& head() = 0;
+  // Optional: the step from the backbone's output (a frozen backbone's cached features), for
+  // networks whose backbone is a separate stage before a stateful part. Default: not supported.
+  virtual bool has_feature_step() const { return false; }
+  virtual Tensor forward_features(const Tensor& features, RecurrentState& state, const RunOptions& run);
+  YoloGeometry geometry() const { return config().yolo_geometry(); }
+};
+
+// Input [batch x in] sparse on the rows x cols plane -> dense [batch x outputs].
+class SparseVgg : public WindowNetwork {
+ public:
+  explicit SparseVgg(ModelConfig config = ModelConfig::paper());
+  std::string architecture() const override { return "sparse_vgg"; }
+  const ModelConfig& config() const override { return config_; }
+  Tensor forward(const Tensor& input, const RunOptions& run);
+  // Gradient of the most recent recorded forward; returns the input gradient.
+  Tensor backward(const Tensor& grad_output, const RunOptions& run);
+  // WindowNetwork: the state is ignored (left as it is); backward takes exactly one step.
+  Tensor forward(const Tensor& input, RecurrentState& state, const RunOptions& run) override;
+  std::vector<Tensor> backward(const std::vector<Tensor>& grad_outputs, const RunOptions& run) override;
+  Tensor head_input(const Tensor& input, const RecurrentState& state, const RunOptions& run) override;
+  bool stateful() const override { return false; }
+  std::vector<Parameter> parameters() override;
+  std::vector<Buffer> buffers() override;
+  void initialize(uint64_t seed) override;
+  void clear_saved() override;
+
+  Sequential& backbone() override { return backbone_; }
+  Sequential& head() override { return head_; }
+
+ private:
+  ModelConfig config_;
+  Sequential backbone_;  // blocks 1-5 + reduce conv + BNReLU
+  Sequential head_;      // sparse-to-dense, fc1, ReLU, fc2
+};
+
+class RecurrentDetector : public WindowNetwork {
  public:
   explicit RecurrentDetector(ModelConfig config = ModelConfig::paper());
   std::string architecture() const override { return "recurrent_detector"; }
   const ModelConfig& config() const override { return config_; }
   // One window per lane; updates state.h to h' (same batch as the input; an empty state is
   // zero). With run.record the step is saved for backward (truncated BPTT over the recorded steps).
-  Tensor forward(const Tensor& input, RecurrentState& state, const RunOptions& run);
+  Tensor forward(const Tensor& input, RecurrentState& state, const RunOptions& run) override;
   // The same step from the backbone's output (what backbone().forward(input) gives: sparse,
   // reduce_channels on the grid plane): the GRU and the head only. Training with a frozen
   // backbone runs its backbone once per window and keeps the result (train::FeatureCache).
-  Tensor forward_features(const Tensor& features, RecurrentState& state, const RunOptions& run);
+  bool has_feature_step() const override { return true; }
+  Tensor forward_features(const Tensor& features, RecurrentState& state, const RunOptions& run) override;
+  Tensor head_input(const Tensor& input, const RecurrentState& state, const RunOptions& run) override;
+  bool stateful() const override { return true; }
   // Back-propagates every recorded step, most recent first: grad_outputs[t] is the gradient of
   // the loss with respect to step t's output (in forward order). The gradient into the state
   // before the first recorded step is dropped (truncation). Returns the input gradients in
   // forward order. Steps recorded by forward_features() stop at the features: their "input
   // gradient" is the gradient of the features, and the backbone is not touched.
-  std::vector<Tensor> backward(const std::vector<Tensor>& grad_outputs, const RunOptions& run);
+  std::vector<Tensor> backward(const std::vector<Tensor>& grad_outputs, const RunOptions& run) override;
   size_t recorded_steps() const { return steps_.size(); }
   std::vector<Parameter> parameters() override;
   std::vector<Buffer> buffers() override;
   void initialize(uint64_t seed) override;
   void clear_saved() override;
 
-  Sequential& backbone() { return backbone_; }
+  Sequential& backbone() override { return backbone_; }
   ConvGRU& gru() { return gru_; }
-  Sequential& head() { return head_; }
+  Sequential& head() override { return head_; }
 
  private:
   struct Step {
@@ -200,13 +235,10 @@ class DenseVgg : public Model {
   Sequential layers_;
 };
 
-// Stage 3 (SPEC.md section 5): copies every backbone and head parameter and batch-norm buffer of
-// a trained SparseVgg into a RecurrentDetector (the GRU keeps its own initialisation). Throws
-// std::invalid_argument naming the tensor if the configurations differ in a shape.
-void carry_over_weights(SparseVgg& from, RecurrentDetector& to);
-
-// The model an architecture name denotes ("recurrent_detector", "sparse_vgg", "dense_vgg"), built
-// with `config` (uninitialised). Throws std::invalid_argument listing the names otherwise.
-std::unique_ptr<Model> make_model(const std::string& architecture, const ModelConfig& config);
+// Stage 3 (SPEC.md section 5): copies every parameter and batch-norm buffer of `from` into the
+// tensor of the same name in `to` (a trained SparseVgg into a RecurrentDetector: backbone and
+// head; the GRU keeps its own initialisation). Throws std::invalid_argument naming the tensor if
+// `to` lacks it or its shape differs.
+void carry_over_weights(Model& from, Model& to);
 
 }  // namespace evrace::nn

@@ -50,6 +50,7 @@ struct Detection {
   Box box;
   double score = 0.0;  // sigmoid(confidence logit)
   int32_t class_id = 0;
+  double class_logit = 0.0;  // the cell's raw class logit (the reference ranked by it)
 };
 
 struct DecodeOptions {

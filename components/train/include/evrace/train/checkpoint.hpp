@@ -15,7 +15,7 @@
 
 #include "evrace/nn/adam.hpp"
 #include "evrace/nn/models.hpp"
-#include "evrace/train/detector_model.hpp"
+#include "evrace/train/lane_model.hpp"
 #include "evrace/train/lane_streamer.hpp"
 
 namespace evrace::train {
@@ -69,13 +69,13 @@ struct CheckpointMeta {
   std::vector<std::pair<int64_t, int64_t>> recycles;
 };
 
-void save_checkpoint(const std::filesystem::path& dir, DetectorModel& model, const nn::Adam& adam,
+void save_checkpoint(const std::filesystem::path& dir, LaneModel& model, const nn::Adam& adam,
                      const CheckpointMeta& meta);
 // Throws std::runtime_error naming the file (missing, unreadable, bad key).
 CheckpointMeta read_checkpoint_meta(const std::filesystem::path& dir);
 // Throws std::runtime_error naming the first identity key that differs, with both values.
 void check_resumable(const CheckpointMeta& saved, const CheckpointMeta& now, const std::filesystem::path& dir);
 // Loads weights, optimiser and recurrent state (errors name the file).
-void load_checkpoint_state(const std::filesystem::path& dir, DetectorModel& model, nn::Adam& adam);
+void load_checkpoint_state(const std::filesystem::path& dir, LaneModel& model, nn::Adam& adam);
 
 }  // namespace evrace::train

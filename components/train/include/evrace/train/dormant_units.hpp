@@ -16,14 +16,14 @@
 #include "evrace/nn/adam.hpp"
 #include "evrace/nn/elementwise_activation.hpp"
 #include "evrace/nn/tensor.hpp"
-#include "evrace/train/detector_model.hpp"
+#include "evrace/train/lane_model.hpp"
 
 namespace evrace::train {
 
 class DormantUnitRecycler {
  public:
   // The model's head must be to_dense (optional), fc1, ReLU, fc2 (std::invalid_argument otherwise).
-  explicit DormantUnitRecycler(DetectorModel& model);
+  explicit DormantUnitRecycler(LaneModel& model);
 
   // After a recorded forward: counts, per unit, the windows (rows) of the ReLU's latest saved
   // output where it is positive.

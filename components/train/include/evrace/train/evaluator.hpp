@@ -1,8 +1,9 @@
 #pragma once
-// Evaluation (SPEC.md section 7): the model runs over every window of each recording in order
-// (recurrent state advancing, reset at each recording start), detections are decoded (threshold,
-// NMS) and matched per window at IoU >= 0.5 in sensor pixels; AP (VOC all-points) per recording
-// and over the pooled detections of all recordings.
+// Evaluation (SPEC.md section 7): the detector's own WindowInference (the path that flies: plane
+// mapping, forward, decode, NMS, boxes mapped to sensor pixels and clipped to the sensor) runs
+// over every window of each recording in order (state advancing, reset at each recording start);
+// detections are matched per window at IoU >= 0.5 against the window's truth (clipped to the
+// sensor too); AP (VOC all-points) per recording and over the pooled detections of all recordings.
 //
 // Default: every window is scored and detections are ranked by confidence. Reference-compatible
 // mode reproduces the authors' code: detections ranked by the raw class logit, and windows
@@ -14,10 +15,12 @@
 #include <string>
 #include <vector>
 
-#include "evrace/nn/thread_pool.hpp"
+#include <memory>
+
+#include "evrace/detector/detector_model.hpp"
 #include "evrace/train/average_precision.hpp"
 #include "evrace/train/dataset.hpp"
-#include "evrace/train/detector_model.hpp"
+#include "evrace/train/recording_windows.hpp"
 
 namespace evrace::train {
 
@@ -50,26 +53,23 @@ struct EvalReport {
   int64_t windows = 0;
 };
 
-// progress(windows done) after every window. `label` names the model in the report.
-EvalReport evaluate(DetectorModel& model, const std::vector<Recording>& recordings, const EvalOptions& options,
-                    nn::ThreadPool* pool, const std::string& label,
+// progress(windows done) after every window. `label` names the model in the report. The model
+// runs on its own thread count; its state is reset first.
+EvalReport evaluate(detector::DetectorModel& model, const std::vector<Recording>& recordings,
+                    const EvalOptions& options, const std::string& label,
                     const std::function<void(uint64_t)>& progress = {});
 
 // The same report, bit for bit, with the recordings spread over evaluation_workers(threads, n)
-// threads: each scores whole recordings (the recurrent state runs through a recording in order)
-// with its own model from `make_model` and threads / workers engine threads. A single window is
-// too small a task to keep two engine threads busy (1.13x from the second thread), whole
-// recordings side by side are not. progress(windows done) is called from the workers, one call
-// at a time. The first error of a worker (a corrupt recording) is rethrown here.
-EvalReport evaluate_parallel(const std::function<DetectorModel()>& make_model, const std::vector<Recording>& recordings,
+// threads: each scores whole recordings (the state runs through a recording in order) with its
+// own model from make_model(engine threads), threads / workers engine threads each. A single
+// window is too small a task to keep two engine threads busy (1.13x from the second thread),
+// whole recordings side by side are not. progress(windows done) is called from the workers, one
+// call at a time. The first error of a worker (a corrupt recording) is rethrown here.
+using DetectorFactory = std::function<std::unique_ptr<detector::DetectorModel>(int engine_threads)>;
+EvalReport evaluate_parallel(const DetectorFactory& make_model, const std::vector<Recording>& recordings,
                              const EvalOptions& options, int threads, const std::string& label,
                              const std::function<void(uint64_t)>& progress = {});
 // min(threads, recordings), at least 1.
 int evaluation_workers(int threads, size_t recordings);
-
-// Decodes one output row; rank_scores receive the confidence (default) or the raw class logit
-// (reference-compatible). Boxes in plane pixels.
-std::vector<nn::Detection> decode_ranked(const float* sample, const nn::YoloGeometry& g, const EvalOptions& options,
-                                         std::vector<double>& rank_scores);
 
 }  // namespace evrace::train

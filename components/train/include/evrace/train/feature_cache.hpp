@@ -29,7 +29,7 @@ class FeatureCache {
   // Errors of the readers name the file (RecordingWindowReader). Before any work, the largest
   // size the features can take (every grid site active) is checked against `limit_bytes`
   // (0: the memory the system reports available); std::runtime_error if it does not fit.
-  static FeatureCache build(nn::RecurrentDetector& model, const std::vector<Recording>& recordings,
+  static FeatureCache build(nn::WindowNetwork& model, const std::vector<Recording>& recordings,
                             const WindowOptions& options, nn::ThreadPool* pool,
                             const std::function<void(uint64_t, uint64_t)>& progress, uint64_t limit_bytes = 0);
 

@@ -1,7 +1,7 @@
 #pragma once
-// One handle for the two trainable sparse networks (SparseVgg, RecurrentDetector) so the trainer
-// and the evaluator stream lanes through either in the same way; the recurrent one keeps its
-// per-lane state here and resets a lane at each recording start.
+// A trainable window network (any nn::WindowNetwork: SparseVgg, RecurrentDetector, ...) streamed
+// in lanes: one window per lane per step, the per-lane state kept here and a lane reset at each
+// recording start.
 
 #include <filesystem>
 #include <memory>
@@ -18,37 +18,33 @@ namespace evrace::train {
 // (SPEC.md section 3). Throws std::invalid_argument listing the names otherwise.
 nn::ModelConfig model_preset(const std::string& name);
 
-class DetectorModel {
+class LaneModel {
  public:
-  // architecture: "sparse_vgg" or "recurrent_detector" (std::invalid_argument otherwise).
-  DetectorModel(const std::string& architecture, const nn::ModelConfig& config);
+  // architecture: a window network of nn's registry (std::invalid_argument otherwise).
+  LaneModel(const std::string& architecture, const nn::ModelConfig& config);
   // Builds the architecture a model file names and loads it (errors name the file).
-  static DetectorModel load(const std::filesystem::path& path);
+  static LaneModel load(const std::filesystem::path& path);
 
-  bool recurrent() const { return rnn_ != nullptr; }
-  nn::Model& model() { return *model_; }
-  nn::SparseVgg* vgg() { return vgg_; }
-  nn::RecurrentDetector* rnn() { return rnn_; }
+  bool recurrent() const { return model_->stateful(); }
+  nn::WindowNetwork& model() { return *model_; }
   const nn::ModelConfig& config() const { return model_->config(); }
-  nn::YoloGeometry geometry() const;
+  nn::YoloGeometry geometry() const { return model_->geometry(); }
   nn::RecurrentState& state() { return state_; }
 
   // One step: one window per lane (batch index = lane); lanes flagged in `starts` get a zero
   // state first (recurrent only). Returns [lanes x outputs].
   nn::Tensor forward(const nn::Tensor& input, const std::vector<bool>& starts, const nn::RunOptions& run);
-  // The same step from the backbone's output of each lane's window (recurrent only; a frozen
-  // backbone's cached features, feature_cache.hpp): the GRU and the head.
+  // The same step from the backbone's output of each lane's window (networks with a feature step;
+  // a frozen backbone's cached features, feature_cache.hpp): the GRU and the head.
   nn::Tensor forward_features(const nn::Tensor& features, const std::vector<bool>& starts, const nn::RunOptions& run);
-  // Backward through the recorded steps (VGG: exactly one recorded step per call).
+  // Backward through the recorded steps (a stateless network: exactly one recorded step per call).
   void backward(const std::vector<nn::Tensor>& grad_outputs, const nn::RunOptions& run);
 
  private:
   // A state of another lane count is dropped; lanes flagged in `starts` get a zero state.
   void prepare_state(int32_t lanes, const std::vector<bool>& starts);
 
-  std::unique_ptr<nn::Model> model_;
-  nn::SparseVgg* vgg_ = nullptr;
-  nn::RecurrentDetector* rnn_ = nullptr;
+  std::unique_ptr<nn::WindowNetwork> model_;
   nn::RecurrentState state_;
 };
 
@@ -59,7 +55,7 @@ struct HeadActivity {
   int64_t units = 0;         // hidden units of the head
   int64_t units_firing = 0;  // of them, positive for at least one lane
 };
-HeadActivity head_activity(DetectorModel& model, const nn::Tensor& input);
+HeadActivity head_activity(LaneModel& model, const nn::Tensor& input);
 
 // The network input of one window per lane, each placed by its own mapping.
 nn::Tensor make_batch_input(const std::vector<const std::vector<events::Event>*>& windows,
