@@ -20,6 +20,7 @@ add_executable(evrace
   cmd_datagen.cpp
   cmd_train.cpp
   cmd_eval.cpp
+  cmd_model.cpp
   progress.cpp)
 target_include_directories(evrace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(evrace PRIVATE evrace_recorder evrace_driver evrace_core evrace_events evrace_msgs

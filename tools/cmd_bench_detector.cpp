@@ -24,6 +24,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "evrace/detector/detector_model.hpp"
+#include "evrace/detector/window_inference.hpp"
 #include "evrace/events/histogram.hpp"
 #include "evrace/nn/kernels.hpp"
 #include "evrace/nn/masked_dense_path.hpp"
@@ -96,7 +98,13 @@ bool reset_peak_memory() {
 }
 
 // The simulator's events cut into sparse windows (plane coordinates, one lane each).
-std::vector<events::SparseInput> simulated_windows(const BenchDetectorOptions& o) {
+struct BenchWindows {
+  events::Resolution sensor;
+  std::vector<std::vector<events::Event>> events;  // what the detector receives
+  std::vector<events::SparseInput> inputs;         // the same windows placed in the plane (dense path, training)
+};
+
+BenchWindows simulated_windows(const BenchDetectorOptions& o) {
   sim::SimConfig config;
   config.seed = o.sim_seed;
   sim::validate(config);
@@ -117,11 +125,13 @@ std::vector<events::SparseInput> simulated_windows(const BenchDetectorOptions& o
   }
   bar.finish();
   const events::PlaneMapping mapping(simulator.resolution(), events::PlaneMapping::Mode::Pad);
-  std::vector<events::SparseInput> windows;
+  BenchWindows windows;
+  windows.sensor = simulator.resolution();
   for (int w = 0; w < o.windows; ++w) {
     const std::span<const events::Event> slice(stream.data() + static_cast<size_t>(w) * o.window_events,
                                                static_cast<size_t>(o.window_events));
-    windows.push_back(events::make_sparse_input(slice, mapping));
+    windows.events.emplace_back(slice.begin(), slice.end());
+    windows.inputs.push_back(events::make_sparse_input(slice, mapping));
   }
   return windows;
 }
@@ -183,34 +193,39 @@ double gflops(const PathResult& r, const std::vector<double>& times) {
 }
 
 // `profile` (may be null) collects the per-layer wall times of the timed windows.
-PathResult run_sparse(nn::RecurrentDetector& model, const std::vector<events::SparseInput>& windows, int threads,
-                      int warmup, std::vector<WindowWork>* work, nn::LayerProfile* profile) {
-  std::unique_ptr<nn::ThreadPool> pool = threads > 1 ? std::make_unique<nn::ThreadPool>(threads) : nullptr;
-  nn::RunOptions run;
-  run.pool = pool.get();
-  const nn::YoloGeometry geometry = model.config().yolo_geometry();
-  nn::RecurrentState state;
-  for (int w = 0; w < warmup; ++w) model.forward(to_tensor(windows[static_cast<size_t>(w) % windows.size()]), state, run);
-  state.reset();
+// The deployed path (detector::WindowInference, as `evrace detect` and the node run it): a
+// window's time covers the histogram and the plane mapping, the active set, the forward
+// (rulebooks included), YOLO decoding, NMS and the boxes in sensor pixels.
+PathResult run_sparse(nn::RecurrentDetector& model, const BenchWindows& windows, int threads, int warmup,
+                      std::vector<WindowWork>* work, nn::LayerProfile* profile) {
+  detector::DetectorModel detector_model(model, threads, "bench");
+  detector::WindowInference inference(detector_model, events::PlaneMapping::Mode::Pad, nn::DecodeOptions{});
+  detector::WindowJob job;
+  job.sensor = windows.sensor;
+  for (int w = 0; w < warmup; ++w) {
+    job.events = windows.events[static_cast<size_t>(w) % windows.events.size()];
+    inference.run(job);
+  }
   PathResult r;
   r.path = "sparse";
   r.threads = threads;
-  run.profile = profile;
-  ProgressBar bar(fmt::format("sparse, {} thread(s)", threads), windows.size(), ProgressBar::Unit::Items,
+  detector_model.set_profile(profile);
+  ProgressBar bar(fmt::format("sparse, {} thread(s)", threads), windows.events.size(), ProgressBar::Unit::Items,
                   ProgressBar::Mode::Auto, stderr, "windows");
-  for (const events::SparseInput& window : windows) {
+  for (size_t w = 0; w < windows.events.size(); ++w) {
+    job.events = windows.events[w];
+    job.index = w;
+    job.reset_before = w == 0;  // the warm-up windows' state is dropped
     const double c0 = process_cpu_ms();
     const auto t0 = Clock::now();
-    const nn::Tensor x = to_tensor(window);
-    const nn::Tensor y = model.forward(x, state, run);
-    const auto boxes = nn::decode(y.values.data(), y.values.cols(), geometry);
+    const detector::WindowResult result = inference.run(job);
     r.ms.push_back(ms_since(t0));
     r.cpu_ms.push_back(process_cpu_ms() - c0);
-    const WindowWork ww = window_work(model.config(), x, state);
+    const WindowWork ww = window_work(model.config(), to_tensor(windows.inputs[w]), detector_model.state());
     r.multiply_adds += ww.multiply_adds;
     if (work != nullptr) work->push_back(ww);
     bar.add(1);
-    r.detections += boxes.size();
+    r.detections += result.detections.size();
   }
   return r;
 }
@@ -354,7 +369,8 @@ void run_bench_detector(const BenchDetectorOptions& o) {
   }
 
   const auto sim_t0 = Clock::now();
-  const std::vector<events::SparseInput> windows = simulated_windows(o);
+  const BenchWindows bench_windows = simulated_windows(o);
+  const std::vector<events::SparseInput>& windows = bench_windows.inputs;
   const double sim_s = ms_since(sim_t0) / 1e3;
 
   const bool can_reset = reset_peak_memory();
@@ -365,7 +381,7 @@ void run_bench_detector(const BenchDetectorOptions& o) {
   for (int t : o.threads) {
     reset_peak_memory();
     const bool first = work.empty();
-    results.push_back(run_sparse(model, windows, t, o.warmup, first ? &work : nullptr, first ? &profile : nullptr));
+    results.push_back(run_sparse(model, bench_windows, t, o.warmup, first ? &work : nullptr, first ? &profile : nullptr));
     results.back().peak_mib = proc_status_mib("VmHWM:");
   }
   if (!o.no_dense) {

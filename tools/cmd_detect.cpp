@@ -80,7 +80,7 @@ std::string default_out_stem(const fs::path& recording) {
   return stem + "_det";
 }
 
-void run_offline_detect(const DetectOptions& o, const detector::DetectorConfig& config) {
+void run_offline_detect(const DetectOptions& o, detector::DetectorConfig config) {
   const fs::path recording(o.recording);
   const std::string stem = o.out_stem.empty() ? default_out_stem(recording) : o.out_stem;
   const fs::path npy = stem + "_bbox.npy";
@@ -92,8 +92,9 @@ void run_offline_detect(const DetectOptions& o, const detector::DetectorConfig& 
     throw std::runtime_error(fmt::format("{}: refusing to overwrite the recording's ground truth; "
                                          "choose another -o OUT_STEM", npy.string()));
   }
-  const double threshold = o.threshold >= 0 ? o.threshold : config.offline_confidence_threshold;
   auto model = make_model(o, config);
+  config = detector::resolve_config(config, *model);  // the model file's window, mapping and thresholds
+  const double threshold = o.threshold >= 0 ? o.threshold : config.offline_confidence_threshold;
 
   detector::OfflineOptions options;
   options.recording = recording;
@@ -118,9 +119,13 @@ void run_offline_detect(const DetectOptions& o, const detector::DetectorConfig& 
 }
 
 void run_live_detect(const DetectOptions& o, detector::DetectorConfig config) {
-  if (o.threshold >= 0) config.confidence_threshold = o.threshold;
   core::ShutdownSignal shutdown;
   auto model = make_model(o, config);
+  config = detector::resolve_config(config, *model);
+  if (o.threshold >= 0) {
+    config.confidence_threshold = o.threshold;
+    config.explicit_keys.insert("confidence_threshold");
+  }
   detector::DetectorNodeOptions node_options;
   node_options.participant.ns = o.ns;
   node_options.participant.remaps = o.remaps;

@@ -12,6 +12,9 @@
 
 #include "commands.hpp"
 #include "evrace/detector/detector_model.hpp"
+#include "evrace/detector/model_contract.hpp"
+#include "evrace/events/window_truth.hpp"
+#include "evrace/nn/model_file.hpp"
 #include "evrace/nn/allocator_tuning.hpp"
 #include "evrace/nn/models.hpp"
 #include "evrace/train/reports.hpp"
@@ -27,14 +30,15 @@ namespace tr = evrace::train;
 struct EvalCli {
   std::vector<std::string> models;
   std::string data;
-  double threshold = 0.3;
-  double nms = 0.1;
+  double threshold = -1;  // < 0: the model file's
+  double nms = -1;
   bool reference_compatible = false;
   std::string json;
   std::string pr_png;
   std::string size_png;
-  size_t window_events = 10'000;
-  std::string mapping = "pad";
+  size_t window_events = 0;  // 0: the model file's
+  std::string mapping;       // "": the model file's
+  std::string labels = "interpolate";
   uint64_t max_windows = 0;
   int threads = 2;
   bool per_recording = false;
@@ -43,22 +47,41 @@ struct EvalCli {
   bool no_progress = false;
 };
 
+// The options as the first model's file asks (window, mapping, thresholds), with what the
+// command line sets explicitly; every model of a comparison must take the same window and mapping.
+tr::EvalOptions resolve_options(const EvalCli& c) {
+  tr::EvalOptions o;
+  const nn::ModelFileHeader header = nn::read_model_header(c.models.front());
+  const detector::ModelContract first =
+      detector::contract_from_metadata(header.metadata, header.format_version, c.models.front());
+  o.confidence_threshold = c.threshold >= 0 ? c.threshold : first.confidence_threshold;
+  o.nms_iou_threshold = c.nms >= 0 ? c.nms : first.nms_iou;
+  o.windows.window_events = c.window_events > 0 ? c.window_events : first.window_events;
+  o.windows.mapping = first.plane_mapping;
+  if (!c.mapping.empty()) o.windows.mapping = *detector::parse_plane_mapping(c.mapping);
+  o.windows.labels = *events::parse_label_policy(c.labels);
+  o.reference_compatible = c.reference_compatible;
+  o.max_windows_per_recording = c.max_windows;
+  for (const std::string& path : c.models) {
+    const nn::ModelFileHeader h = nn::read_model_header(path);
+    const detector::ModelContract m = detector::contract_from_metadata(h.metadata, h.format_version, path);
+    if (!m.from_file) continue;  // a version-1 file: no contract to check
+    detector::check_window_events(m, o.windows.window_events, path);
+    detector::check_plane_mapping(m, o.windows.mapping, path);
+  }
+  return o;
+}
+
 void run(const EvalCli& c) {
   // A data set root evaluates its test/ split; any other folder is used as it is.
   const fs::path folder = fs::is_directory(fs::path(c.data) / "test") ? fs::path(c.data) / "test" : fs::path(c.data);
   const std::vector<tr::Recording> recordings = tr::scan_recordings(folder);
-  tr::EvalOptions o;
-  o.confidence_threshold = c.threshold;
-  o.nms_iou_threshold = c.nms;
-  o.reference_compatible = c.reference_compatible;
-  o.windows.window_events = c.window_events;
-  o.windows.mapping = c.mapping == "resize" ? events::PlaneMapping::Mode::NearestResize : events::PlaneMapping::Mode::Pad;
-  o.max_windows_per_recording = c.max_windows;
+  const tr::EvalOptions o = resolve_options(c);
   nn::tune_allocator_for_inference();
 
   uint64_t total = 0;
   for (const tr::Recording& r : recordings) {
-    const uint64_t n = tr::count_windows(r, c.window_events);
+    const uint64_t n = tr::count_windows(r, o.windows.window_events);
     total += c.max_windows > 0 ? std::min(n, c.max_windows) : n;
   }
   std::vector<tr::EvalReport> reports;
@@ -75,9 +98,12 @@ void run(const EvalCli& c) {
                                             [&](uint64_t done) { bar.update(done); }));
     bar.finish();
   }
-  fmt::print("{} recordings in {}, {}\n", recordings.size(), folder.string(),
+  fmt::print("{} recordings in {}, {}; windows of {} events, plane {}, labels {}, threshold {}, NMS IoU {}\n",
+             recordings.size(), folder.string(),
              c.reference_compatible ? "reference-compatible (ranked by class logit, windows without truth not scored)"
-                                    : "every window scored, ranked by confidence");
+                                    : "every window scored, ranked by confidence",
+             o.windows.window_events, detector::plane_mapping_name(o.windows.mapping),
+             events::label_policy_name(o.windows.labels), o.confidence_threshold, o.nms_iou_threshold);
   if (c.per_recording) {
     for (const tr::EvalReport& r : reports) fmt::print("{}\n", tr::recording_table(r));
   }
@@ -105,15 +131,22 @@ void register_eval(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("eval", "Average precision (VOC, IoU 0.5) of detector models over recordings");
   cmd->add_option("--model", c->models, "Model file (.evnn); repeat for a Table II comparison")->required();
   cmd->add_option("--data", c->data, "Folder of recordings (a data set root: its test/ split)")->required();
-  cmd->add_option("--threshold", c->threshold, "Keep boxes with confidence above this (default 0.3)");
-  cmd->add_option("--nms", c->nms, "NMS IoU threshold (default 0.1)");
+  cmd->add_option("--threshold", c->threshold, "Keep boxes with confidence above this (default: the model file's, 0.3)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--nms", c->nms, "NMS IoU threshold (default: the model file's)")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--labels", c->labels,
+                  "Truth of a window: interpolate (default: each track at the window's middle), nearest (the tick "
+                  "nearest the middle) or inside (the old rule: ticks inside the window only; re-scores old figures)")
+      ->check(CLI::IsMember({"interpolate", "nearest", "inside"}));
   cmd->add_flag("--reference-compatible", c->reference_compatible,
                 "Reproduce the reference code: rank by the raw class logit, skip windows without truth");
   cmd->add_option("--json", c->json, "Write the full report (per model, light level and recording) as JSON");
   cmd->add_option("--pr-png", c->pr_png, "Write the precision/recall curves as PNG");
   cmd->add_option("--size-png", c->size_png, "Write recall and precision by box size as PNG");
-  cmd->add_option("--window-events", c->window_events, "Events per window (default 10000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--mapping", c->mapping, "Sensor to network plane: pad (default) or resize")
+  cmd->add_option("--window-events", c->window_events,
+                  "Events per window (default: the model file's; another value is an error for a model that records one)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--mapping", c->mapping, "Sensor to network plane: pad or resize (default: the model file's)")
       ->check(CLI::IsMember({"pad", "resize"}));
   cmd->add_option("--max-windows", c->max_windows, "At most N windows per recording (0: all)");
   cmd->add_option("--threads", c->threads, "Threads (default 2): recordings are scored side by side, each by its own copy of the model; the same results for any count")->check(CLI::PositiveNumber);

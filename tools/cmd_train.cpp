@@ -11,6 +11,8 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "evrace/events/window.hpp"
+#include "evrace/events/window_truth.hpp"
 #include "evrace/core/shutdown.hpp"
 #include "evrace/nn/allocator_tuning.hpp"
 #include "evrace/train/trainer.hpp"
@@ -42,8 +44,10 @@ struct TrainCli {
   std::string config = "paper";
   int lanes = 15;
   int tbptt = 20;
-  size_t window_events = 10'000;
+  size_t window_events = events::kDefaultWindowEvents;
   std::string mapping = "pad";
+  std::string labels = "interpolate";
+  std::string recipe;
   int64_t checkpoint_every = 100;
   bool fp16 = false;
   bool no_val = false;
@@ -114,6 +118,8 @@ void run(const TrainCli& c) {
   o.tbptt = c.tbptt;
   o.window.window_events = c.window_events;
   o.window.mapping = c.mapping == "resize" ? events::PlaneMapping::Mode::NearestResize : events::PlaneMapping::Mode::Pad;
+  o.window.labels = *events::parse_label_policy(c.labels);
+  o.recipe = c.recipe;
   o.checkpoint_every = c.checkpoint_every;
   o.fp16 = c.fp16;
   o.validate = !c.no_val;
@@ -226,6 +232,11 @@ void register_train(CLI::App& app) {
   cmd->add_option("--lanes", c->lanes, "Parallel lanes = batch size (default 15)")->check(CLI::PositiveNumber);
   cmd->add_option("--tbptt", c->tbptt, "Recurrent stages: windows per truncated-BPTT chunk (default 20)")->check(CLI::PositiveNumber);
   cmd->add_option("--window-events", c->window_events, "Events per window (default 10000)")->check(CLI::PositiveNumber);
+  cmd->add_option("--labels", c->labels,
+                  "Truth of a window: interpolate (default: each track at the window's middle), nearest (the tick "
+                  "nearest the middle) or inside (the old rule, ticks inside the window only)")
+      ->check(CLI::IsMember({"interpolate", "nearest", "inside"}));
+  cmd->add_option("--recipe", c->recipe, "Recipe name recorded in model.evnn (default: \"evrace train --stage S\")");
   cmd->add_option("--mapping", c->mapping, "Sensor to network plane: pad (default) or resize (the reference's stretch)")
       ->check(CLI::IsMember({"pad", "resize"}));
   cmd->add_option("--checkpoint-every", c->checkpoint_every, "Write the checkpoint every N updates (default 100; 0: at the end only)");

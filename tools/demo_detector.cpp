@@ -25,6 +25,7 @@
 #include "evrace/core/shutdown.hpp"
 #include "evrace/core/stats.hpp"
 #include "evrace/detector/detector_config.hpp"
+#include "evrace/detector/detection_pipeline.hpp"
 #include "evrace/detector/detector_model.hpp"
 #include "evrace/detector/detector_node.hpp"
 #include "evrace/driver/driver_node.hpp"
@@ -49,10 +50,17 @@ detector::DetectorConfig load_config(const DetectorDemoOptions& o) {
   std::vector<std::string> overrides = o.overrides;
   if (!o.model.empty()) overrides.push_back("model:=" + driver::yaml_quote(o.model));
   overrides.push_back(fmt::format("threads:={}", o.threads));
-  detector::DetectorConfig config = detector::load_detector_config(params_file, overrides);
-  // The demo shows what the network proposes: the evaluation threshold (offline, 0.3) unless
-  // told otherwise; the robot's live threshold (0.6) hides every box of a weak model.
+  return detector::load_detector_config(params_file, overrides);
+}
+
+// The parameters as they run with the model (window, mapping, thresholds from its file). The
+// demo shows what the network proposes: the evaluation threshold (offline, 0.3) unless told
+// otherwise; the robot's live threshold (0.6) hides every box of a weak model.
+detector::DetectorConfig demo_config(const DetectorDemoOptions& o, detector::DetectorConfig config,
+                                     const detector::DetectorModel& model) {
+  config = detector::resolve_config(std::move(config), model);
   config.confidence_threshold = o.threshold >= 0 ? o.threshold : config.offline_confidence_threshold;
+  config.explicit_keys.insert("confidence_threshold");
   return config;
 }
 
@@ -73,6 +81,7 @@ std::unique_ptr<detector::DetectorModel> load_model(const DetectorDemoOptions& o
     }
   }
   try {
+    detector::check_sensor(model->contract(), sensor, model->source());
     detector::make_plane_mapping(sensor, config.mapping_mode(), model->config());
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("demo: model {} does not fit the simulated {}x{} sensor: {}; {}",
@@ -102,10 +111,11 @@ double pct(const std::vector<double>& sorted, double p) { return core::percentil
 
 void run_detector_demo(const DetectorDemoOptions& o) {
   nn::tune_allocator_for_inference();
-  const detector::DetectorConfig config = load_config(o);
   const sim::RecordingPlan plan = plan_recording(o);
   const events::Resolution sensor{plan.config.camera.width, plan.config.camera.height};
-  std::unique_ptr<detector::DetectorModel> model = load_model(o, config, sensor);
+  const detector::DetectorConfig loaded = load_config(o);
+  std::unique_ptr<detector::DetectorModel> model = load_model(o, loaded, sensor);
+  const detector::DetectorConfig config = demo_config(o, loaded, *model);
   const std::string model_text = fmt::format("{}: {}, {} parameters, plane {}x{}", model->source(),
                                              model->architecture(), model->parameter_count(),
                                              model->config().rows, model->config().cols);

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   evrace::tools::register_datagen(app);
   evrace::tools::register_train(app);
   evrace::tools::register_eval(app);
+  evrace::tools::register_model(app);
   evrace::tools::register_bench(app);
   try {
     app.parse(argc, argv);

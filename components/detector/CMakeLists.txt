@@ -4,6 +4,7 @@
 add_library(evrace_detector_core STATIC
   src/detection_pipeline.cpp
   src/detector_model.cpp
+  src/model_contract.cpp
   src/offline_detect.cpp
   src/window_assembler.cpp
   src/window_inference.cpp)

@@ -22,10 +22,10 @@ namespace {
 using test::random_events;
 using test::temp_dir;
 
-std::filesystem::path write_dat(const std::filesystem::path& dir, size_t n) {
+std::filesystem::path write_dat(const std::filesystem::path& dir, size_t n, events::Resolution sensor = {60, 50}) {
   const auto path = dir / "rec_td.dat";
-  auto w = events::open_writer(path, {60, 50});
-  w->write(random_events(n, 60, 50, 11, 1000));
+  auto w = events::open_writer(path, sensor);
+  w->write(random_events(n, sensor.width, sensor.height, 11, 1000));
   w->close();
   return path;
 }
@@ -163,9 +163,21 @@ TEST(EvraceDetect, GivenCorruptModelFile_WhenRun_ThenNonZeroExitNamingTheFile) {
   EXPECT_FALSE(std::filesystem::exists(dir / "det_bbox.npy"));
 }
 
+// The shipped model records its DAVIS240 sensor: another sensor's recording is refused.
+TEST(EvraceDetect, GivenARecordingOfAnotherSensor_WhenRunWithTheShippedModel_ThenTheErrorNamesBothSensors) {
+  const auto dir = temp_dir("cli_other_sensor");
+  const auto rec = write_dat(dir, 25'000);
+  const auto r = run_evrace({"detect", rec.string(), "-o", (dir / "det").string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(contains(r.err, "240x180")) << r.err;
+  EXPECT_TRUE(contains(r.err, "60x50")) << r.err;
+  EXPECT_TRUE(contains(r.err, "rec_td.dat")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "det_bbox.npy"));
+}
+
 TEST(EvraceDetect, GivenNoModelOption_WhenRun_ThenTheShippedModelIsUsed) {
   const auto dir = temp_dir("cli_default");
-  const auto rec = write_dat(dir, 25'000);
+  const auto rec = write_dat(dir, 25'000, {240, 180});
   const auto r = run_evrace({"detect", rec.string(), "-o", (dir / "det").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream json(dir / "det.json");

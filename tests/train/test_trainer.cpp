@@ -180,6 +180,23 @@ TEST_F(TrainerFixture, GivenTheSameSeed_WhenTrainedTwice_ThenLossCsvAndModelAreI
   EXPECT_TRUE(fs::exists(a.out / "val.csv"));
 }
 
+// The model file is the contract: what the trained model expects is written into it.
+TEST_F(TrainerFixture, GivenARun_WhenFinished_ThenModelEvnnRecordsWindowMappingSensorLabelsAndRecipe) {
+  TrainOptions o = tiny(Stage::kRealOnlyRnn, "det_meta");
+  o.window.labels = events::LabelPolicy::Nearest;
+  o.recipe = "test recipe";
+  ASSERT_TRUE(run_training(o).finished);
+  const nn::ModelFileHeader h = nn::read_model_header(o.out / "model.evnn");
+  EXPECT_EQ(h.format_version, nn::kModelFormatVersion);
+  EXPECT_EQ(h.metadata.at("window_events"), std::to_string(o.window.window_events));
+  EXPECT_EQ(h.metadata.at("plane_mapping"), "pad");
+  EXPECT_EQ(h.metadata.at("sensor_width"), "240");
+  EXPECT_EQ(h.metadata.at("sensor_height"), "180");
+  EXPECT_EQ(h.metadata.at("label_policy"), "nearest");
+  EXPECT_EQ(h.metadata.at("recipe"), "test recipe");
+  EXPECT_FALSE(h.metadata.at("training_data").empty());
+}
+
 TEST_F(TrainerFixture, GivenTwoValRecordings_WhenValidatedAtTwoThreads_ThenTheSameRecordsAsOneThread) {
   // At two threads the validation scores its two recordings side by side on copies of the model;
   // at one, one after the other on the model itself. val.csv (AP, TP, FP per epoch) must agree.

@@ -9,10 +9,17 @@ nn::DecodeOptions decode_options(const DetectorConfig& config, double confidence
   return d;
 }
 
+DetectorConfig resolve_config(DetectorConfig config, const DetectorModel& model) {
+  apply_model_contract(config, model.contract(), model.source());
+  return config;
+}
+
 DetectionPipeline::DetectionPipeline(DetectorModel& model, const DetectorConfig& config,
                                      double confidence_threshold, bool reset_on_time_jump)
     : assembler_(config.window_events, config.max_gap_ns(), reset_on_time_jump),
-      inference_(model, config.mapping_mode(), decode_options(config, confidence_threshold)) {}
+      inference_(model, config.mapping_mode(), decode_options(config, confidence_threshold)) {
+  if (model.contract().from_file) check_window_events(model.contract(), config.window_events, model.source());
+}
 
 std::vector<WindowResult> DetectionPipeline::push(std::span<const events::Event> events,
                                                   events::Resolution sensor) {

@@ -10,12 +10,16 @@ namespace evrace::detector {
 
 DetectorConfig load_detector_config(core::ParamFile& file) {
   DetectorConfig c;
-  file.get("model", c.model);
-  file.get("window_events", c.window_events, core::Range{1, 1'000'000});
-  file.get("plane_mode", c.plane_mode, {"pad", "resize"});
-  file.get("confidence_threshold", c.confidence_threshold, core::Range{0, 1});
-  file.get("offline_confidence_threshold", c.offline_confidence_threshold, core::Range{0, 1});
-  file.get("nms_iou", c.nms_iou, core::Range{0, 1});
+  const auto note = [&c](const char* key, bool present) {
+    if (present) c.explicit_keys.insert(key);
+  };
+  note("model", file.get("model", c.model));
+  note("window_events", file.get("window_events", c.window_events, core::Range{1, 1'000'000}));
+  note("plane_mode", file.get("plane_mode", c.plane_mode, {"pad", "resize"}));
+  note("confidence_threshold", file.get("confidence_threshold", c.confidence_threshold, core::Range{0, 1}));
+  note("offline_confidence_threshold",
+       file.get("offline_confidence_threshold", c.offline_confidence_threshold, core::Range{0, 1}));
+  note("nms_iou", file.get("nms_iou", c.nms_iou, core::Range{0, 1}));
   file.get("threads", c.threads, core::Range{1, 256});
   file.get("max_gap_ms", c.max_gap_ms, core::Range{0.001, 3.6e6});
   file.get("reset_on_drop", c.reset_on_drop);

@@ -61,6 +61,7 @@ int DetectorModel::half_weight_layers() const {
 std::vector<float> DetectorModel::forward(const nn::Tensor& input) {
   nn::RunOptions run;
   run.pool = pool_.get();
+  run.profile = profile_;
   const nn::Tensor out = model_->forward(input, state_, run);
   return std::vector<float>(out.values.data(), out.values.data() + out.values.cols());
 }
@@ -75,9 +76,12 @@ std::unique_ptr<DetectorModel> load_detector_model(const std::filesystem::path& 
   } catch (const std::invalid_argument& e) {
     rethrow_with_file(path, e);  // not a window network, or a plane too small for the grid
   }
+  const ModelContract contract = contract_from_metadata(header.metadata, header.format_version, path.string());
   nn::load_model(path, *model);
   try {
-    return std::make_unique<DetectorModel>(std::move(model), threads, path.string(), half_weights);
+    auto detector = std::make_unique<DetectorModel>(std::move(model), threads, path.string(), half_weights);
+    detector->set_contract(contract);
+    return detector;
   } catch (const std::invalid_argument& e) {
     rethrow_with_file(path, e);
   }

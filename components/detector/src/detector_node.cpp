@@ -16,7 +16,7 @@ const core::Logger& logger() {
 
 DetectorNode::DetectorNode(const DetectorConfig& config, std::unique_ptr<DetectorModel> model,
                            DetectorNodeOptions options)
-    : config_(config),
+    : config_(resolve_config(config, *model)),
       options_(std::move(options)),
       model_(std::move(model)),
       inference_(*model_, config_.mapping_mode(), decode_options(config_, config_.confidence_threshold)),

@@ -11,8 +11,9 @@
 
 namespace evrace::detector {
 
-OfflineRun run_offline(DetectorModel& model, const DetectorConfig& config, double confidence_threshold,
+OfflineRun run_offline(DetectorModel& model, const DetectorConfig& given, double confidence_threshold,
                        const OfflineOptions& options) {
+  const DetectorConfig config = resolve_config(given, model);
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<events::EventReader> reader = events::open_reader(options.recording);
   events::Resolution sensor = reader->info().resolution;
@@ -21,6 +22,11 @@ OfflineRun run_offline(DetectorModel& model, const DetectorConfig& config, doubl
     throw std::invalid_argument(fmt::format(
         "{}: the file does not declare its sensor size; pass it (--sensor-width, --sensor-height)",
         options.recording.string()));
+  }
+  try {
+    check_sensor(model.contract(), sensor, model.source());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{}: {}", options.recording.string(), e.what()));
   }
   try {
     (void)make_plane_mapping(sensor, config.mapping_mode(), model.config());

@@ -49,7 +49,9 @@ std::vector<SensorDetection> to_sensor(const std::vector<nn::Detection>& plane,
 
 WindowInference::WindowInference(DetectorModel& model, events::PlaneMapping::Mode mode,
                                  nn::DecodeOptions decode)
-    : model_(model), mode_(mode), decode_(decode), geometry_(model.geometry()) {}
+    : model_(model), mode_(mode), decode_(decode), geometry_(model.geometry()) {
+  if (model.contract().from_file) check_plane_mapping(model.contract(), mode, model.source());
+}
 
 WindowResult WindowInference::run(const WindowJob& job) {
   WindowResult r;
@@ -61,6 +63,7 @@ WindowResult WindowInference::run(const WindowJob& job) {
   r.sensor = job.sensor;
   bool reset = job.reset_before;
   if (!mapping_ || !(mapping_->sensor() == job.sensor)) {
+    check_sensor(model_.contract(), job.sensor, model_.source());
     mapping_.emplace(make_plane_mapping(job.sensor, mode_, model_.config()));
     reset = true;
   }

@@ -56,8 +56,8 @@ ModelFileHeader parse_header(binio::Reader& rd) {
   if (!std::equal(magic, magic + 8, kMagic)) throw std::runtime_error(src + ": not an evrace model file (bad magic)");
   ModelFileHeader h;
   h.format_version = rd.get<uint32_t>("format version");
-  if (h.format_version != kModelFormatVersion) {
-    throw std::runtime_error(src + ": format version " + std::to_string(h.format_version) + ", this build reads " +
+  if (h.format_version < 1 || h.format_version > kModelFormatVersion) {
+    throw std::runtime_error(src + ": format version " + std::to_string(h.format_version) + ", this build reads 1 to " +
                              std::to_string(kModelFormatVersion));
   }
   h.architecture = rd.string("architecture");
@@ -83,10 +83,22 @@ ModelFileHeader parse_header(binio::Reader& rd) {
     else throw std::runtime_error(src + ": unknown hyper-parameter '" + name + "'");
   }
   if (n_hyper != hyper_parameters(c).size()) {
-    throw std::runtime_error(src + ": " + std::to_string(n_hyper) + " hyper-parameters, format version 1 has " +
+    throw std::runtime_error(src + ": " + std::to_string(n_hyper) + " hyper-parameters, the format has " +
                              std::to_string(hyper_parameters(c).size()));
   }
   h.config = c;
+  if (h.format_version >= 2) {
+    const auto n_meta = rd.get<uint32_t>("metadata count");
+    for (uint32_t i = 0; i < n_meta; ++i) {
+      const size_t at = rd.offset();
+      std::string key = rd.string("metadata key");
+      std::string value = rd.string("metadata value");
+      if (key.empty() || !h.metadata.emplace(std::move(key), std::move(value)).second) {
+        throw std::runtime_error(src + ": metadata entry " + std::to_string(i) + " at offset " + std::to_string(at) +
+                                 " has an empty or repeated key");
+      }
+    }
+  }
   const auto n_tensors = rd.get<uint32_t>("tensor count");
   for (uint32_t i = 0; i < n_tensors; ++i) {
     ModelFileTensor t;
@@ -104,7 +116,8 @@ ModelFileHeader parse_header(binio::Reader& rd) {
 
 }  // namespace
 
-void save_model(const std::filesystem::path& path, Model& model, StorageType parameters) {
+void save_model(const std::filesystem::path& path, Model& model, StorageType parameters,
+                const ModelMetadata& metadata) {
   std::vector<uint8_t> buf;
   binio::put_bytes(buf, kMagic, sizeof kMagic);
   binio::put<uint32_t>(buf, kModelFormatVersion);
@@ -114,6 +127,12 @@ void save_model(const std::filesystem::path& path, Model& model, StorageType par
   for (const auto& [name, value] : hyper) {
     binio::put_string(buf, name);
     binio::put<int64_t>(buf, value);
+  }
+  binio::put<uint32_t>(buf, static_cast<uint32_t>(metadata.size()));
+  for (const auto& [key, value] : metadata) {  // std::map: sorted by key
+    if (key.empty()) throw std::invalid_argument("model file " + path.string() + ": empty metadata key");
+    binio::put_string(buf, key);
+    binio::put_string(buf, value);
   }
   const std::vector<Entry> entries = entries_of(model);
   binio::put<uint32_t>(buf, static_cast<uint32_t>(entries.size()));

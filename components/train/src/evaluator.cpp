@@ -42,6 +42,9 @@ std::vector<nn::Box> sensor_truth(const std::vector<events::Box>& truth, events:
 // One recording from its start (state reset), every window in order, through the detector's path.
 RecordingScore score_recording(detector::DetectorModel& model, const Recording& rec, const EvalOptions& options,
                                const std::function<void()>& window_done) {
+  if (model.contract().from_file) {
+    detector::check_window_events(model.contract(), options.windows.window_events, model.source());
+  }
   RecordingWindowReader reader(rec, options.windows);
   detector::WindowInference inference(model, options.windows.mapping,
                                       {options.confidence_threshold, options.nms_iou_threshold});

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <fmt/core.h>
+#include <nlohmann/json.hpp>
 
 #include "evrace/detector/detector_model.hpp"
 #include "evrace/nn/model_file.hpp"
@@ -63,6 +64,37 @@ fs::path resolve_init(const fs::path& init) {
 bool is_backbone(const std::string& name) { return name.rfind("block", 0) == 0 || name.rfind("reduce.", 0) == 0; }
 
 std::string mapping_name(events::PlaneMapping::Mode m) { return m == events::PlaneMapping::Mode::Pad ? "pad" : "resize"; }
+
+// "<data folder> (datagen <preset>, seed <seed>)" from the folder's manifest.json (or its
+// parent's, for a split folder), else the folder alone.
+std::string training_data(const fs::path& data) {
+  for (const fs::path& dir : {data, data.parent_path()}) {
+    const fs::path manifest = dir / "manifest.json";
+    std::error_code ec;
+    if (dir.empty() || !fs::is_regular_file(manifest, ec)) continue;
+    try {
+      std::ifstream in(manifest);
+      const nlohmann::json j = nlohmann::json::parse(in);
+      return fmt::format("{} (datagen {}, seed {})", data.filename().string(), j.at("preset").get<std::string>(),
+                         j.at("seed").get<int64_t>());
+    } catch (const std::exception&) {
+      break;  // not a datagen manifest: the name alone
+    }
+  }
+  return data.filename().string();
+}
+
+// What the trained model expects of its caller, written into model.evnn.
+nn::ModelMetadata model_metadata(const TrainOptions& o, const std::vector<Recording>& recordings) {
+  detector::ModelContract c;
+  c.window_events = o.window.window_events;
+  c.plane_mapping = o.window.mapping;
+  c.label_policy = o.window.labels;
+  if (!recordings.empty()) c.sensor = RecordingWindowReader(recordings.front(), o.window).mapping().sensor();
+  c.recipe = o.recipe.empty() ? fmt::format("evrace train --stage {}", stage_info(o.stage).name) : o.recipe;
+  c.training_data = training_data(o.data);
+  return detector::to_metadata(c);
+}
 
 ValRecord validate(LaneModel& model, const std::vector<Recording>& val, const TrainOptions& o, int64_t update,
                    double epoch) {
@@ -405,7 +437,10 @@ TrainResult run_training(const TrainOptions& o, const std::function<void(const T
   }
   save();
   write_loss_png(o.out / "loss.png", meta.losses);
-  if (finished) nn::save_model(o.out / "model.evnn", model.model(), o.fp16 ? nn::StorageType::kFloat16 : nn::StorageType::kFloat32);
+  if (finished) {
+    nn::save_model(o.out / "model.evnn", model.model(), o.fp16 ? nn::StorageType::kFloat16 : nn::StorageType::kFloat32,
+                   model_metadata(o, recordings));
+  }
 
   TrainResult result;
   result.losses = meta.losses;

@@ -40,5 +40,8 @@ class DetectionPipeline {
 };
 
 nn::DecodeOptions decode_options(const DetectorConfig& config, double confidence_threshold);
+// The parameters as they run with this model: apply_model_contract() with the model's contract
+// (window size, plane mapping and thresholds from the model file unless set explicitly).
+DetectorConfig resolve_config(DetectorConfig config, const DetectorModel& model);
 
 }  // namespace evrace::detector

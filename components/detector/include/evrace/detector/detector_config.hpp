@@ -3,6 +3,7 @@
 // ParamFile. The defaults live here only; the YAML documents unit and range beside each value.
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct DetectorConfig {
   std::string input_topic = "/event_camera/events";
   std::string output_topic = "/detector/detections";
   double diagnostics_period_s = 1.0;
+  // The keys the params file or an override set. window_events, plane_mode and the thresholds
+  // come from the model file (apply_model_contract) unless set here.
+  std::set<std::string> explicit_keys;
+  bool is_explicit(const std::string& key) const { return explicit_keys.count(key) > 0; }
 
   events::PlaneMapping::Mode mapping_mode() const {
     return plane_mode == "resize" ? events::PlaneMapping::Mode::NearestResize

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "evrace/detector/model_contract.hpp"
 #include "evrace/nn/models.hpp"
 #include "evrace/nn/thread_pool.hpp"
 #include "evrace/nn/yolo.hpp"
@@ -33,6 +34,9 @@ class DetectorModel {
   // The recurrent model updates its state.
   std::vector<float> forward(const nn::Tensor& input);
   void reset_state();  // zero state (a stateless network has none)
+  const nn::RecurrentState& state() const { return state_; }  // for diagnostics and benchmarks
+  // Per-layer timings of every later forward go to `profile` (null: none); bench detector.
+  void set_profile(nn::LayerProfile* profile) { profile_ = profile; }
   bool recurrent() const { return model_->stateful(); }
   bool state_is_zero() const { return !model_->stateful() || state_.empty(); }
 
@@ -40,6 +44,9 @@ class DetectorModel {
   nn::YoloGeometry geometry() const { return model_->geometry(); }
   std::string architecture() const { return model_->architecture(); }
   const std::string& source() const { return source_; }  // file name or "random-init seed N"
+  // What the model file says its caller must do (defaults for a model without metadata).
+  const ModelContract& contract() const { return contract_; }
+  void set_contract(const ModelContract& contract) { contract_ = contract; }
   // The network itself, for training-side code and tests. Taking its parameters() drops the half
   // weight copies (they are how weights change): use parameter_count() for a count.
   nn::WindowNetwork& model() { return *model_; }
@@ -54,8 +61,10 @@ class DetectorModel {
   std::unique_ptr<nn::WindowNetwork> owned_;
   nn::WindowNetwork* model_ = nullptr;
   nn::RecurrentState state_;
-  std::unique_ptr<nn::ThreadPool> pool_;  // null for one thread (the calling thread)
+  std::unique_ptr<nn::ThreadPool> pool_;
+  nn::LayerProfile* profile_ = nullptr;  // null for one thread (the calling thread)
   std::string source_;
+  ModelContract contract_;
   int64_t parameter_count_ = 0;
 };
 

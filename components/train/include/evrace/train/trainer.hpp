@@ -71,6 +71,9 @@ struct TrainOptions {
   int32_t lanes = 15;
   int32_t tbptt = 20;
   WindowOptions window;
+  // Recorded in model.evnn (detector/model_contract.hpp) with the window, mapping, sensor and label
+  // policy: the name of the recipe this run belongs to ("": "evrace train --stage <stage>").
+  std::string recipe;
   int64_t checkpoint_every = 0;  // updates; 0: only at the end
   bool fp16 = false;             // model.evnn parameters stored as fp16
   bool validate = true;          // AP on the val split after each epoch and at the end
