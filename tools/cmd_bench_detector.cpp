@@ -27,6 +27,7 @@
 #include "evrace/detector/detector_model.hpp"
 #include "evrace/detector/window_inference.hpp"
 #include "evrace/events/histogram.hpp"
+#include "evrace/events/window.hpp"
 #include "evrace/nn/kernels.hpp"
 #include "evrace/nn/masked_dense_path.hpp"
 #include "evrace/nn/model_file.hpp"
@@ -48,7 +49,7 @@ struct BenchDetectorOptions {
   std::string model_path;
   uint64_t init_seed = 1;
   uint64_t sim_seed = 1;
-  int window_events = 10'000;
+  int window_events = static_cast<int>(events::kDefaultWindowEvents);
   int train_lanes = 15;
   int train_steps = 2;
   bool no_dense = false;

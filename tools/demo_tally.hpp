@@ -11,13 +11,14 @@
 #include <vector>
 
 #include "demo_truth.hpp"
+#include "evrace/events/window.hpp"
 #include "demo_viewer.hpp"
 #include "evrace/viz/event_image.hpp"
 
 namespace evrace::tools::demo {
 
 struct TallyOptions {
-  size_t window_events = 10'000;
+  size_t window_events = events::kDefaultWindowEvents;
   double duration_s = 10;         // planned run, to spread the contact sheet's windows
   bool pictures = true;
   std::filesystem::path video;    // with pictures: the .avi (opened at construction)

@@ -8,6 +8,9 @@
 #   SCALE      multiplies every stage's window count and step schedule (default 1: about 2 h 57 min
 #              on 2 cores, plus 4 min of datagen)
 #   ALL_EVALS  1: also the test-set AP of stage 3 and the continued blocks (about 9 min more)
+#   LABELS     the truth of a window (evrace train --labels): interpolate (default, each track at
+#              the window's middle) or inside (the old rule the shipped model was trained with: the
+#              recipe then reproduces its weights bit for bit)
 #
 # The two chains (transfer: sim-vgg -> real-vgg -> rnn-transfer; baselines: real-only-vgg ->
 # real-only-rnn) run side by side with one engine thread each: on this 2-core machine that gives
@@ -47,7 +50,8 @@ train() {  # name, then evrace train options
   if [ -f "runs/$name/model.evnn" ]; then return; fi
   stamp "$name start"
   if [ -d "runs/$name/checkpoint" ]; then set -- "$@" --resume; fi
-  "$evrace" train "$@" --out "runs/$name" --threads "${THREADS:-1}" --no-val --progress > "logs/$name.log" 2>&1
+  "$evrace" train "$@" --out "runs/$name" --threads "${THREADS:-1}" --no-val --progress \
+    --labels "${LABELS:-interpolate}" --recipe "tools/train_recipe.sh ($name)" > "logs/$name.log" 2>&1
   stamp "$name end"
 }
 

@@ -4,28 +4,31 @@
 // policy of its training data, and the recipe and data it came from. The detector, `evrace eval`,
 // `bench detector` and the demo take these from the model; params may override the thresholds
 // only explicitly, and a window size, mapping or sensor that differs from the model's is an error
-// naming both values. A version-1 file (no metadata) gets the values every model had before
-// (10,000 events, pad, 0.3 / 0.6 / 0.1, labels "inside"), with the sensor unknown (not checked).
+// naming both values. A version-1 file (no metadata) gets the defaults (10,000 events, pad, the
+// thresholds of nn/yolo.hpp) with the labels every model had before ("inside") and the sensor
+// unknown (not checked).
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
 #include "evrace/events/histogram.hpp"
+#include "evrace/events/window.hpp"
 #include "evrace/events/window_truth.hpp"
 #include "evrace/nn/model_file.hpp"
+#include "evrace/nn/yolo.hpp"
 
 namespace evrace::detector {
 
 struct DetectorConfig;
 
 struct ModelContract {
-  uint64_t window_events = 10'000;
+  uint64_t window_events = events::kDefaultWindowEvents;
   events::PlaneMapping::Mode plane_mapping = events::PlaneMapping::Mode::Pad;
   events::Resolution sensor;                 // {0, 0}: not recorded, not checked
-  double confidence_threshold = 0.3;         // offline and evaluation (the paper's evaluation)
-  double live_confidence_threshold = 0.6;    // the live participant (the paper's robot)
-  double nms_iou = 0.1;
+  double confidence_threshold = nn::kDefaultConfidenceThreshold;           // offline and evaluation
+  double live_confidence_threshold = nn::kDefaultLiveConfidenceThreshold;  // the live participant
+  double nms_iou = nn::kDefaultNmsIou;
   events::LabelPolicy label_policy = events::LabelPolicy::Interpolate;
   std::string recipe;         // the training recipe's name ("" unknown)
   std::string training_data;  // data sets and their datagen seeds ("" unknown)

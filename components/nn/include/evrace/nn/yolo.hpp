@@ -53,9 +53,17 @@ struct Detection {
   double class_logit = 0.0;  // the cell's raw class logit (the reference ranked by it)
 };
 
+// The detector's thresholds, written here once. Confidence: the reference's 0.3 for evaluation
+// and offline runs, 0.6 on the robot. NMS IoU: the reference used 0.1; 0.3 was chosen on the
+// validation split (docs/MODEL.md, "NMS threshold": +0.020 AP over 0.1, within 0.003 of the best
+// value 0.4 with a fifth fewer false positives). A model file records its own (model_contract.hpp).
+inline constexpr double kDefaultConfidenceThreshold = 0.3;
+inline constexpr double kDefaultLiveConfidenceThreshold = 0.6;
+inline constexpr double kDefaultNmsIou = 0.3;
+
 struct DecodeOptions {
-  double confidence_threshold = 0.3;  // keep iff score > threshold (reference: 0.3 eval, 0.6 robot)
-  double nms_iou_threshold = 0.1;     // a box is suppressed by a better one with IoU > this
+  double confidence_threshold = kDefaultConfidenceThreshold;  // keep iff score > threshold
+  double nms_iou_threshold = kDefaultNmsIou;  // a box is suppressed by a better one with IoU > this
 };
 
 // The predictor (r, c, j) of one sample's outputs as a plane box, uncropped.

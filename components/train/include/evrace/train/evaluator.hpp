@@ -25,8 +25,8 @@
 namespace evrace::train {
 
 struct EvalOptions {
-  double confidence_threshold = 0.3;
-  double nms_iou_threshold = 0.1;
+  double confidence_threshold = nn::kDefaultConfidenceThreshold;
+  double nms_iou_threshold = nn::kDefaultNmsIou;
   double match_iou_threshold = 0.5;
   bool reference_compatible = false;
   WindowOptions windows;

@@ -13,6 +13,7 @@
 #include "evrace/events/event.hpp"
 #include "evrace/events/files.hpp"
 #include "evrace/events/histogram.hpp"
+#include "evrace/events/window.hpp"
 #include "evrace/events/window_truth.hpp"
 #include "evrace/nn/yolo.hpp"
 #include "evrace/train/dataset.hpp"
@@ -20,7 +21,7 @@
 namespace evrace::train {
 
 struct WindowOptions {
-  size_t window_events = 10'000;
+  size_t window_events = events::kDefaultWindowEvents;
   events::PlaneMapping::Mode mapping = events::PlaneMapping::Mode::Pad;
   size_t max_labels = 15;
   events::LabelPolicy labels = events::LabelPolicy::Interpolate;
