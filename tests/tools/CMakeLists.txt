@@ -13,13 +13,14 @@ target_include_directories(test_tools PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(test_tools PRIVATE evrace_events fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
 # `evrace demo`: the CLI runs (a model file written with the detector library) and the truth rule.
 if(TARGET evrace_detector AND TARGET evrace_train)
-  target_sources(test_tools PRIVATE test_cli_demo.cpp test_demo_truth.cpp
+  target_sources(test_tools PRIVATE test_cli_demo.cpp test_demo_truth.cpp test_cli_model.cpp
     ${PROJECT_SOURCE_DIR}/tools/demo_truth.cpp ${PROJECT_SOURCE_DIR}/tests/detector/detector_test_util.cpp)
   target_include_directories(test_tools PRIVATE ${PROJECT_SOURCE_DIR}/tests/detector)
   target_link_libraries(test_tools PRIVATE evrace_detector evrace_train evrace_nn)
 endif()
 target_compile_definitions(test_tools PRIVATE
   EVRACE_BIN="$<TARGET_FILE:evrace>"
+  EVRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EVRACE_SHARED_DATA_DIR="${EVRACE_SHARED_DATA_DIR}")
 add_dependencies(test_tools evrace)
 evrace_warnings(test_tools)
