@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "event_camera_msgs/msg/EventPacketPubSubTypes.h"
 #include "evrace/core/clock.hpp"
+#include "evrace/core/interfaces.hpp"
 #include "evrace/core/participant.hpp"
 #include "evrace/core/shutdown.hpp"
 #include "evrace/core/subscriber.hpp"
@@ -21,7 +22,7 @@ namespace evrace::tools {
 namespace {
 
 struct EchoOptions {
-  std::string topic = "/event_camera/events";
+  std::string topic{core::topics::kEvents};
   std::string ns = "/";
   std::vector<std::string> remaps;
   std::string qos_file;

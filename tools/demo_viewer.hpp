@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "event_camera_msgs/msg/EventPacketPubSubTypes.h"
+#include "evrace/core/interfaces.hpp"
 #include "evrace/core/participant.hpp"
 #include "evrace/core/subscriber.hpp"
 #include "evrace/detector/window_inference.hpp"
@@ -43,8 +44,8 @@ class DemoViewer {
  public:
   struct Options {
     core::ParticipantOptions participant;
-    std::string events_topic = "/event_camera/events";
-    std::string detections_topic = "/detector/detections";
+    std::string events_topic{core::topics::kEvents};
+    std::string detections_topic{core::topics::kDetections};
     size_t keep_events = 1'000'000;  // ring of recent events (must cover the detector's latency)
   };
 
