@@ -91,3 +91,22 @@ TEST(DetectorModelFile, GivenThreeInputChannels_WhenBuilt_ThenRejected) {
 
 }  // namespace
 }  // namespace evrace::detector
+
+namespace evrace::detector {
+namespace {
+
+// bench detector runs a network it owns through a borrowing DetectorModel: counting the
+// parameters there must not drop the half weight copies (it did: fc1 took twice as long).
+TEST(DetectorModelFile, GivenAnFp16ModelBorrowed_WhenWrapped_ThenItsHalfWeightCopiesStay) {
+  const auto dir = test::temp_dir("model_borrowed");
+  auto original = test::tiny_model(5);
+  nn::save_model(dir / "half.evnn", original->model(), nn::StorageType::kFloat16);
+  auto owner = load_detector_model(dir / "half.evnn", 1);
+  const int halves = owner->half_weight_layers();
+  DetectorModel view(owner->model(), 1, "view");
+  EXPECT_EQ(view.half_weight_layers(), halves);
+  EXPECT_EQ(owner->half_weight_layers(), halves);
+}
+
+}  // namespace
+}  // namespace evrace::detector

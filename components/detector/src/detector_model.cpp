@@ -29,7 +29,11 @@ DetectorModel::DetectorModel(std::unique_ptr<nn::WindowNetwork> model, int threa
 
 DetectorModel::DetectorModel(nn::WindowNetwork& borrowed, int threads, std::string source)
     : model_(&borrowed), source_(std::move(source)) {
+  // Counting the parameters takes parameters(), which drops half weight copies the owner made
+  // (bench detector's): they are made again, as the owner had them.
+  const bool had_half_weights = half_weight_layers() > 0;
   check_and_start(threads);
+  if (had_half_weights) nn::use_half_weights(model_->head());
 }
 
 void DetectorModel::check_and_start(int threads) {

@@ -27,7 +27,8 @@ class DetectorModel {
   DetectorModel(std::unique_ptr<nn::WindowNetwork> model, int threads, std::string source,
                 bool half_weights = true);
   // Runs a network owned elsewhere (the trainer's validation scores the model it trains); the
-  // network must outlive this object. Its weights are used as they are (no half copies).
+  // network must outlive this object. Its weights are used as they are (half copies only where
+  // the owner made them).
   DetectorModel(nn::WindowNetwork& borrowed, int threads, std::string source);
 
   // One window's sparse input (batch 1) -> the YOLO outputs of that window (grid*11 values).
