@@ -21,6 +21,7 @@ add_executable(evrace
   cmd_train.cpp
   cmd_eval.cpp
   cmd_model.cpp
+  cmd_params.cpp
   progress.cpp)
 target_include_directories(evrace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(evrace PRIVATE evrace_recorder evrace_driver evrace_core evrace_events evrace_msgs

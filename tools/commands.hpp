@@ -19,6 +19,7 @@ void register_datagen(CLI::App& app);    // cmd_datagen.cpp: simulated N-AU-DR d
 void register_train(CLI::App& app);      // cmd_train.cpp: the paper's training stages
 void register_eval(CLI::App& app);       // cmd_eval.cpp: average precision reports
 void register_model(CLI::App& app);      // cmd_model.cpp: `evrace model info | stamp`
+void register_params(CLI::App& app);     // cmd_params.cpp: a node's params file from its table
 void register_bench(CLI::App& app);      // cmd_bench.cpp: `evrace bench transport` (decode and file figures: benchmarks/)
 
 // `evrace bench detector` (cmd_bench_detector.cpp), added to the bench subcommand by register_bench.

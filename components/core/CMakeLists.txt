@@ -4,6 +4,7 @@ add_library(evrace_core STATIC
   src/clock.cpp
   src/diagnostics.cpp
   src/logging.cpp
+  src/param_table.cpp
   src/params.cpp
   src/participant.cpp
   src/publisher.cpp

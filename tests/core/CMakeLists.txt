@@ -1,6 +1,7 @@
 add_executable(test_core
   test_clock_logging.cpp
   test_dds_roundtrip.cpp
+  test_param_table.cpp
   test_params.cpp
   test_qos_profiles.cpp
   test_shutdown.cpp

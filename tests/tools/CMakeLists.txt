@@ -25,8 +25,20 @@ add_dependencies(test_tools evrace)
 evrace_warnings(test_tools)
 gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 60)
 
+# The parameter tables against the shipped params/*.yaml and the component READMEs.
+add_executable(test_param_tables test_param_tables.cpp)
+target_link_libraries(test_param_tables PRIVATE evrace_detector evrace_driver evrace_recorder
+  evrace_sim_params evrace_core GTest::gtest_main)
+target_compile_definitions(test_param_tables PRIVATE EVRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+evrace_warnings(test_param_tables)
+gtest_discover_tests(test_param_tables DISCOVERY_TIMEOUT 60)
+
 # Smoke: every subcommand this folder covers answers --help with exit code 0.
 add_test(NAME evrace_help COMMAND $<TARGET_FILE:evrace> --help)
 add_test(NAME evrace_info_help COMMAND $<TARGET_FILE:evrace> info --help)
 add_test(NAME evrace_convert_help COMMAND $<TARGET_FILE:evrace> convert --help)
 add_test(NAME evrace_demo_help COMMAND $<TARGET_FILE:evrace> demo --help)
+add_test(NAME evrace_params_help COMMAND $<TARGET_FILE:evrace> params --help)
+add_test(NAME evrace_params_detector COMMAND $<TARGET_FILE:evrace> params detector --markdown)
+add_test(NAME evrace_params_unknown COMMAND $<TARGET_FILE:evrace> params nosuchnode)
+set_tests_properties(evrace_params_unknown PROPERTIES WILL_FAIL TRUE)

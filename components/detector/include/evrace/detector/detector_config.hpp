@@ -1,6 +1,7 @@
 #pragma once
 // The detector's parameters (node name "detector"), loaded from params/detector.yaml with core's
-// ParamFile. The defaults live here only; the YAML documents unit and range beside each value.
+// ParamFile. The defaults live here only; the table (detector_param_table) gives unit, range and
+// description of each key.
 
 #include <filesystem>
 #include <set>
@@ -11,6 +12,8 @@
 
 namespace evrace::core {
 class ParamFile;
+template <typename Config>
+class ParamTable;
 }
 
 namespace evrace::detector {
@@ -44,6 +47,10 @@ struct DetectorConfig {
   }
   long long max_gap_ns() const { return static_cast<long long>(max_gap_ms * 1e6); }
 };
+
+// Every detector key with unit, range and description: what the loader checks, and the source of
+// params/detector.yaml and the README's table (`evrace params detector`).
+const core::ParamTable<DetectorConfig>& detector_param_table();
 
 // Reads every detector key, checks types and ranges, then finish() (unknown keys are errors).
 // Throws core::ParamError naming the source, the key and the value.

@@ -1,6 +1,7 @@
 #pragma once
 // The driver's parameters (node name "driver"), loaded from params/driver.yaml with core's
-// ParamFile. The defaults live here only; the YAML documents unit and range beside each value.
+// ParamFile. The defaults live here only; the table (driver_param_table) gives unit, range and
+// description of each key.
 
 #include <memory>
 #include <string>
@@ -12,6 +13,8 @@
 
 namespace evrace::core {
 class ParamFile;
+template <typename Config>
+class ParamTable;
 }
 
 namespace evrace::driver {
@@ -44,6 +47,10 @@ struct DriverParams {
   SyntheticConfig synthetic;         // "synthetic.rate_eps", ".duration_s", ".seed", ...
   SimSourceParams sim;               // "sim.duration_s", "sim.seed" (source "sim")
 };
+
+// Every driver key with unit, range and description: what the loader checks, and the source of
+// params/driver.yaml and the README's table (`evrace params driver`).
+const core::ParamTable<DriverParams>& driver_param_table();
 
 // Reads every driver key from the file, checks types, ranges and combinations, and calls finish()
 // (unknown keys are errors). Throws core::ParamError naming the source, key and value; source must

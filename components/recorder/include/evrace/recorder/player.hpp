@@ -85,10 +85,15 @@ class Player {
 
 namespace evrace::core {
 class ParamFile;
+template <typename Config>
+class ParamTable;
 }
 
 namespace evrace::recorder {
 
+// Every player key with unit, range and description: what the loader checks, and the source of
+// params/player.yaml and the README's table (`evrace params player`).
+const core::ParamTable<PlayerOptions>& player_param_table();
 // Node "player" of params/player.yaml; throws core::ParamError naming the key and value.
 PlayerOptions load_player_options(core::ParamFile& file);
 PlayerOptions load_player_options(const std::string& path, const std::vector<std::string>& overrides);

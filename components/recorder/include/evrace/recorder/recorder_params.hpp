@@ -1,6 +1,6 @@
 #pragma once
 // The recorder's parameters (node name "recorder"), from params/recorder.yaml with core's
-// ParamFile. Defaults live here only; the YAML documents unit and range beside each value.
+// ParamFile. Defaults live here only; the table (recorder_param_table) documents each key.
 
 #include <cstdint>
 #include <string>
@@ -8,6 +8,8 @@
 
 namespace evrace::core {
 class ParamFile;
+template <typename Config>
+class ParamTable;
 }
 
 namespace evrace::recorder {
@@ -24,6 +26,10 @@ struct RecorderParams {
   unsigned long max_queue_bytes = 256UL * 1024 * 1024;  // listener -> writer hand-over; full = back-pressure
   double diagnostics_period_s = 1.0;     // 0 = no /diagnostics
 };
+
+// Every recorder key with unit, range and description: what the loader checks, and the source of
+// params/recorder.yaml and the README's table (`evrace params recorder`).
+const core::ParamTable<RecorderParams>& recorder_param_table();
 
 // Reads every recorder key, checks types and ranges, calls finish(). Throws core::ParamError.
 RecorderParams load_recorder_params(core::ParamFile& file);

@@ -5,10 +5,15 @@
 #include <string>
 #include <vector>
 
+#include "evrace/core/param_table.hpp"
 #include "evrace/core/params.hpp"
 #include "evrace/sim/simulator.hpp"
 
 namespace evrace::sim {
+
+// Every sim key with unit, range and description: what the loader checks, and the source of
+// params/sim.yaml and the README's table (`evrace params sim`).
+const core::ParamTable<SimConfig>& sim_param_table();
 
 // Reads every present key into `config` (absent keys keep the struct defaults). Throws
 // core::ParamError naming the source, key and bad value.
