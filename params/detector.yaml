@@ -19,7 +19,7 @@ detector:
     # offline_confidence_threshold: 0.3  # [-] evrace detect RECORDING: keep a box iff its score >
                                          # this (the paper's evaluation); range 0..1 (default: the
                                          # model file's)
-    # nms_iou: 0.1              # [-] a box is suppressed by a better one with IoU > this;
+    # nms_iou: 0.3              # [-] a box is suppressed by a better one with IoU > this;
                                 # range 0..1 (default: the model file's)
     threads: 1                  # inference threads (outputs bit-identical for any count);
                                 # range 1..256

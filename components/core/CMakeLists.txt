@@ -19,3 +19,8 @@ target_link_libraries(evrace_core
 target_compile_definitions(evrace_core PRIVATE
   EVRACE_SOURCE_QOS_FILE="${PROJECT_SOURCE_DIR}/params/qos/evrace_qos.xml")
 evrace_warnings(evrace_core)
+
+# evrace_interfaces: the stack's topic names (core/interfaces.hpp), header-only, for libraries
+# without DDS (the detector core) that still name the topics' defaults.
+add_library(evrace_interfaces INTERFACE)
+target_include_directories(evrace_interfaces INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -9,7 +9,7 @@ add_library(evrace_detector_core STATIC
   src/window_assembler.cpp
   src/window_inference.cpp)
 target_include_directories(evrace_detector_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(evrace_detector_core PUBLIC evrace_nn evrace_events fmt::fmt Threads::Threads
+target_link_libraries(evrace_detector_core PUBLIC evrace_nn evrace_events evrace_interfaces fmt::fmt Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)
 evrace_warnings(evrace_detector_core)
 

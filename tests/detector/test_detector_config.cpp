@@ -28,7 +28,8 @@ TEST(DetectorConfig, GivenShippedParamsFile_WhenLoaded_ThenEqualsTheBuiltInDefau
   EXPECT_EQ(f.plane_mode, d.plane_mode);
   EXPECT_EQ(f.confidence_threshold, 0.6);
   EXPECT_EQ(f.offline_confidence_threshold, 0.3);
-  EXPECT_EQ(f.nms_iou, 0.1);
+  EXPECT_EQ(f.nms_iou, 0.3);
+  EXPECT_EQ(f.nms_iou, d.nms_iou);
   EXPECT_EQ(f.threads, d.threads);
   EXPECT_EQ(f.max_gap_ms, d.max_gap_ms);
   EXPECT_EQ(f.reset_on_drop, d.reset_on_drop);

@@ -33,6 +33,7 @@ uint64_t record_detector_capture(const std::filesystem::path& events_capture,
   config.window_events = 1000;
   config.window_queue = "lossless";
   config.confidence_threshold = 0.3;
+  config.nms_iou = 0.1;  // the golden capture's (recorded before the default became 0.3)
   config.diagnostics_period_s = 1.0;
   detector::DetectorNodeOptions node_options;
   node_options.participant = participant;

@@ -8,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "evrace/core/interfaces.hpp"
 #include "evrace/events/histogram.hpp"
+#include "evrace/events/window.hpp"
+#include "evrace/nn/yolo.hpp"
 
 namespace evrace::core {
 class ParamFile;
@@ -20,21 +23,21 @@ namespace evrace::detector {
 
 struct DetectorConfig {
   std::string model = "models/gate_detector.evnn";  // resolved by resolve_model_path()
-  unsigned long window_events = 10'000;             // events per window (no overlap)
+  unsigned long window_events = events::kDefaultWindowEvents;  // events per window (no overlap)
   // "pad": sensor centred in the network plane without resampling (default);
   // "resize": the reference's nearest-neighbour stretch.
   std::string plane_mode = "pad";
-  double confidence_threshold = 0.6;          // live participant (the paper's robot)
-  double offline_confidence_threshold = 0.3;  // `evrace detect RECORDING` (the paper's evaluation)
-  double nms_iou = 0.1;
+  double confidence_threshold = nn::kDefaultLiveConfidenceThreshold;  // live participant (the robot)
+  double offline_confidence_threshold = nn::kDefaultConfidenceThreshold;  // `evrace detect RECORDING`
+  double nms_iou = nn::kDefaultNmsIou;
   int threads = 1;            // inference threads (results are bit-identical for any count)
   double max_gap_ms = 100.0;  // a pause longer than this between events resets the GRU state
   bool reset_on_drop = false;  // live: true = a dropped (skipped) window resets the state like a seq gap
   // live: "latest" (drop windows while inference is busy) or "lossless" (the subscription waits:
   // bag replays through the live node, playback tests).
   std::string window_queue = "latest";
-  std::string input_topic = "/event_camera/events";
-  std::string output_topic = "/detector/detections";
+  std::string input_topic{core::topics::kEvents};
+  std::string output_topic{core::topics::kDetections};
   double diagnostics_period_s = 1.0;
   // The keys the params file or an override set. window_events, plane_mode and the thresholds
   // come from the model file (apply_model_contract) unless set here.

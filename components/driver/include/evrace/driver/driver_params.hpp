@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "evrace/core/interfaces.hpp"
 #include "evrace/driver/driver_loop.hpp"
 #include "evrace/driver/event_source.hpp"
 #include "evrace/driver/synthetic_source.hpp"
@@ -31,14 +32,14 @@ struct DriverParams {
   // (source_registry.hpp; evrace drive registers "bag").
   std::string source = "synthetic";
   std::string file;                  // recording (source "file") or bag (source "bag") to play
-  std::string bag_topic = "/event_camera/events";  // source "bag": topic played; "" = the first
+  std::string bag_topic{core::topics::kEvents};  // source "bag": topic played; "" = the first
   std::string mode = "real_time";    // "real_time", "rate" (scaled by rate), "afap"
   double rate = 1.0;                 // playback speed factor for mode "rate"
   bool loop = false;                 // restart at the end of the source
   long period_us = 1000;             // packet length in sensor time; 0 = cut by count
   unsigned long events_per_packet = 0;  // cut by count when > 0 (period_us must then be 0)
   std::string encoding = "evt3";     // payload encoding: "evt3" or "mono"
-  std::string topic = "/event_camera/events";
+  std::string topic{core::topics::kEvents};
   std::string frame_id = "event_camera";
   unsigned sensor_width = 0;         // for files that declare no size (text); 0 = from the file
   unsigned sensor_height = 0;
