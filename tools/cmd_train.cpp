@@ -231,7 +231,9 @@ void register_train(CLI::App& app) {
       ->check(CLI::IsMember({"tiny", "paper"}));
   cmd->add_option("--lanes", c->lanes, "Parallel lanes = batch size (default 15)")->check(CLI::PositiveNumber);
   cmd->add_option("--tbptt", c->tbptt, "Recurrent stages: windows per truncated-BPTT chunk (default 20)")->check(CLI::PositiveNumber);
-  cmd->add_option("--window-events", c->window_events, "Events per window (default 10000)")->check(CLI::PositiveNumber);
+  cmd->add_option("--window-events", c->window_events,
+                  fmt::format("Events per window (default {})", events::kDefaultWindowEvents))
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--labels", c->labels,
                   "Truth of a window: interpolate (default: each track at the window's middle), nearest (the tick "
                   "nearest the middle) or inside (the old rule, ticks inside the window only)")
