@@ -182,7 +182,7 @@ void run_detector_demo(const DetectorDemoOptions& o) {
              viewer.events_profile(), viewer.detections_topic(), viewer.detections_profile());
   fmt::print("  truth     the simulator's gate boxes every {} ms; a window is scored against the tick nearest\n",
              truth.period_ns() / 1'000'000);
-  fmt::print("            its last event, IoU >= 0.5, greedy by score (TP / FP / missed)\n");
+  fmt::print("            its middle time (SPEC.md 5), IoU >= 0.5, greedy by score (TP / FP / missed)\n");
   fmt::print("  latency   status lines: the detector's, window complete -> published; summary: as the viewer sees it\n");
   fmt::print("  also try  'evrace echo' or 'evrace record' in another terminal while this runs; Ctrl-C stops\n\n");
   std::fflush(stdout);
@@ -280,6 +280,10 @@ void run_detector_demo(const DetectorDemoOptions& o) {
              "(precision {:.2f}, recall {:.2f}, IoU 0.5)\n", t.windows_scored, t.windows_with_truth, tp,
              t.false_positives, t.missed, tp + t.false_positives > 0 ? static_cast<double>(tp) / static_cast<double>(tp + t.false_positives) : 0.0,
              tp + t.missed > 0 ? static_cast<double>(tp) / static_cast<double>(tp + t.missed) : 0.0);
+  if (t.windows_timed_by_middle < t.windows_scored) {
+    fmt::print("             ({} windows scored at their last event: the viewer no longer held their first)\n",
+               t.windows_scored - t.windows_timed_by_middle);
+  }
   if (o.picture) {
     const std::vector<viz::Image> tiles = tally.sheet_tiles();
     if (tiles.empty()) {

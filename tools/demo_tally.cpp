@@ -37,7 +37,12 @@ void DemoTally::add(const DetectionSample& sample, const DemoViewer& viewer, Tru
   if (const std::optional<int64_t> arrived = viewer.received_at(t_end_ns)) {
     t.pipeline_ms.push_back(static_cast<double>(sample.receive_ns - *arrived) * 1e-6);
   }
-  const std::optional<std::vector<events::Box>> boxes = truth.at(t_end_ns);
+  // The truth at the window's middle time (SPEC.md section 5), where the viewer still holds the
+  // window's first event; else at its end.
+  const std::optional<int64_t> t_first_ns = viewer.window_start(t_end_ns, options_.window_events);
+  const int64_t t_mid_ns = t_first_ns ? *t_first_ns + (t_end_ns - *t_first_ns) / 2 : t_end_ns;
+  if (t_first_ns) ++t.windows_timed_by_middle;
+  const std::optional<std::vector<events::Box>> boxes = truth.at(t_mid_ns);
   if (boxes) {
     ++t.windows_scored;
     if (!boxes->empty()) ++t.windows_with_truth;

@@ -34,6 +34,7 @@ struct TallyTotals {
   uint64_t windows_with_gate = 0;   // at least one detection
   uint64_t windows_scored = 0;      // truth known for the window's time
   uint64_t windows_with_truth = 0;  // the simulator saw at least one gate
+  uint64_t windows_timed_by_middle = 0;  // truth taken at the window's middle (else at its end)
   uint64_t true_positives = 0, false_positives = 0, missed = 0;
   std::vector<double> latency_ms;   // end to end: receive - stamp (the last event's due time)
   std::vector<double> pipeline_ms;  // detection received - the window's last packet received

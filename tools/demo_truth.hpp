@@ -4,9 +4,10 @@
 // agreement of one detection message with them.
 //
 // Rule (documented in the demo's header and summary): a detection message stands for the window
-// ending at its header.stamp; its sensor time is the stamp minus the stream's host offset. Its
-// truth is the label tick nearest that time (ticks every 1 / label_rate_hz, 10 ms by default;
-// a tie goes to the earlier tick). Detections and truth boxes are matched greedily in decreasing
+// ending at its header.stamp; its sensor time is the stamp minus the stream's host offset. The
+// viewer finds the window's first event (window_events before it in the stream it received), and
+// the truth is the label tick nearest the window's middle (ticks every 1 / label_rate_hz, 10 ms
+// by default; a tie goes to the earlier tick; SPEC.md section 5). Detections and truth boxes are matched greedily in decreasing
 // score at IoU >= 0.5 (PASCAL VOC, train::match_detections): matched = TP, unmatched detections =
 // FP, unmatched truth boxes = missed.
 

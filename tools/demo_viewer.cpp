@@ -90,6 +90,14 @@ std::vector<events::Event> DemoViewer::events_before(int64_t t_end_ns, size_t co
   return std::vector<events::Event>(begin, end);
 }
 
+std::optional<int64_t> DemoViewer::window_start(int64_t t_end_ns, size_t count) const {
+  std::lock_guard lock(mutex_);
+  const auto end = std::upper_bound(recent_.begin(), recent_.end(), t_end_ns,
+                                    [](int64_t t, const events::Event& e) { return t < e.t_ns; });
+  if (count == 0 || static_cast<size_t>(end - recent_.begin()) < count) return std::nullopt;
+  return (end - static_cast<std::ptrdiff_t>(count))->t_ns;
+}
+
 std::optional<int64_t> DemoViewer::received_at(int64_t t_ns) const {
   std::lock_guard lock(mutex_);
   const auto it = std::lower_bound(arrivals_.begin(), arrivals_.end(), t_ns,

@@ -60,6 +60,9 @@ class DemoViewer {
   std::optional<int64_t> host_offset_ns() const;
   // The last `count` events with t_ns <= t_end_ns still in the ring (fewer if it holds fewer).
   std::vector<events::Event> events_before(int64_t t_end_ns, size_t count) const;
+  // The time of the first of the `count` events ending at t_end_ns (a window's first event);
+  // nullopt when the ring no longer holds them all.
+  std::optional<int64_t> window_start(int64_t t_end_ns, size_t count) const;
   ViewerTotals totals() const;
   // When the viewer received the packet holding the event at sensor time t_ns (the first packet
   // whose last event is at or after it); nullopt when it is older than the kept packets.
