@@ -28,7 +28,7 @@ target_link_libraries(evrace PRIVATE evrace_recorder evrace_driver evrace_core e
   evrace_nn evrace_sim evrace_sim_params
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 # Libraries that land with later issues (components/CMakeLists.txt adds them when present).
-foreach(lib evrace_viz evrace_detector evrace_sim_source evrace_train)
+foreach(lib evrace_viz evrace_detector evrace_sim_source evrace_train evrace_controller)
   if(TARGET ${lib})
     target_link_libraries(evrace PRIVATE ${lib})
   endif()

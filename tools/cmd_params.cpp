@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "evrace/controller/controller_params.hpp"
 #include "evrace/core/param_table.hpp"
 #include "evrace/detector/detector_config.hpp"
 #include "evrace/driver/driver_params.hpp"
@@ -33,6 +34,7 @@ Generators generators(const core::ParamTable<Config>& table) {
 
 const std::map<std::string, Generators>& nodes() {
   static const std::map<std::string, Generators> all = {
+      {"controller", generators(controller::controller_param_table())},
       {"detector", generators(detector::detector_param_table())},
       {"driver", generators(driver::driver_param_table())},
       {"recorder", generators(recorder::recorder_param_table())},

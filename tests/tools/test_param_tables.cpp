@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "evrace/controller/controller_params.hpp"
 #include "evrace/core/param_table.hpp"
 #include "evrace/core/params.hpp"
 #include "evrace/detector/detector_config.hpp"
@@ -64,6 +65,9 @@ Node node(const std::string& readme, const core::ParamTable<Config>& table,
 
 std::vector<Node> nodes() {
   return {
+      node<controller::ControlParams>(
+          "controller", controller::controller_param_table(),
+          [](core::ParamFile& f) { return controller::load_controller_params(f); }),
       node<detector::DetectorConfig>(
           "detector", detector::detector_param_table(),
           [](core::ParamFile& f) { return detector::load_detector_config(f); }),
@@ -126,7 +130,7 @@ TEST_P(ParamTables, GivenTheGeneratedFile_WhenLoadedByTheNode_ThenEveryFieldIsTh
 }
 
 INSTANTIATE_TEST_SUITE_P(Nodes, ParamTables,
-                         testing::Values("detector", "driver", "recorder", "player", "sim"));
+                         testing::Values("controller", "detector", "driver", "recorder", "player", "sim"));
 
 std::string detector_error(const std::vector<std::string>& overrides) {
   try {
