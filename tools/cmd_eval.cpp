@@ -50,10 +50,13 @@ struct EvalCli {
 // The options as the first model's file asks (window, mapping, thresholds), with what the
 // command line sets explicitly; every model of a comparison must take the same window and mapping.
 tr::EvalOptions resolve_options(const EvalCli& c) {
+  std::vector<detector::ModelContract> contracts;
+  for (const std::string& path : c.models) {
+    const nn::ModelFileHeader h = nn::read_model_header(path);
+    contracts.push_back(detector::contract_from_metadata(h.metadata, h.format_version, path));
+  }
+  const detector::ModelContract& first = contracts.front();
   tr::EvalOptions o;
-  const nn::ModelFileHeader header = nn::read_model_header(c.models.front());
-  const detector::ModelContract first =
-      detector::contract_from_metadata(header.metadata, header.format_version, c.models.front());
   o.confidence_threshold = c.threshold >= 0 ? c.threshold : first.confidence_threshold;
   o.nms_iou_threshold = c.nms >= 0 ? c.nms : first.nms_iou;
   o.windows.window_events = c.window_events > 0 ? c.window_events : first.window_events;
@@ -62,12 +65,10 @@ tr::EvalOptions resolve_options(const EvalCli& c) {
   o.windows.labels = *events::parse_label_policy(c.labels);
   o.reference_compatible = c.reference_compatible;
   o.max_windows_per_recording = c.max_windows;
-  for (const std::string& path : c.models) {
-    const nn::ModelFileHeader h = nn::read_model_header(path);
-    const detector::ModelContract m = detector::contract_from_metadata(h.metadata, h.format_version, path);
-    if (!m.from_file) continue;  // a version-1 file: no contract to check
-    detector::check_window_events(m, o.windows.window_events, path);
-    detector::check_plane_mapping(m, o.windows.mapping, path);
+  for (size_t i = 0; i < contracts.size(); ++i) {
+    if (!contracts[i].from_file) continue;  // no contract recorded: nothing to check
+    detector::check_window_events(contracts[i], o.windows.window_events, c.models[i]);
+    detector::check_plane_mapping(contracts[i], o.windows.mapping, c.models[i]);
   }
   return o;
 }

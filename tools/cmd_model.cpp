@@ -1,6 +1,7 @@
 // `evrace model info FILE`: what a model file holds and asks of its caller (architecture, sizes,
 // parameters, storage, the metadata contract); `evrace model stamp FILE -o OUT --set KEY=VALUE`:
 // the same weights, bit for bit, with metadata set (an old version-1 file becomes version 2).
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -74,12 +75,10 @@ void stamp(const std::string& in, const std::string& out, const std::vector<std:
   (void)detector::contract_from_metadata(metadata, nn::kModelFormatVersion, "--set");  // every value checked
   std::unique_ptr<nn::Model> model = nn::make_model(h.architecture, h.config);
   nn::load_model(in, *model);
-  bool all_half = !h.tensors.empty();
-  for (const nn::Parameter& p : model->parameters()) {
-    for (const nn::ModelFileTensor& t : h.tensors) {
-      if (t.name == p.name && t.dtype != nn::StorageType::kFloat16) all_half = false;
-    }
-  }
+  // save_model stores every parameter in one type (buffers always fp32): any fp16 tensor means
+  // the parameters were halves, and they are written as halves again (lossless).
+  const bool all_half = std::any_of(h.tensors.begin(), h.tensors.end(),
+                                    [](const nn::ModelFileTensor& t) { return t.dtype == nn::StorageType::kFloat16; });
   nn::save_model(out, *model, all_half ? nn::StorageType::kFloat16 : nn::StorageType::kFloat32, metadata);
   fmt::print("wrote {} ({} parameters as {})\n", out, h.architecture, all_half ? "fp16" : "fp32");
   print_info(out);
