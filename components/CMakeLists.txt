@@ -6,7 +6,7 @@ add_subdirectory(bag)
 add_subdirectory(sim)
 add_subdirectory(recorder)
 # Added as their owners land them (detector: issue 4; viz: images; train: issue 6).
-foreach(dir viz detector train controller)
+foreach(dir viz detector train controller planner flightsim race launch)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -11,13 +11,13 @@ controller:
     max_lateral: 1.0            # [m/s] |u_y| saturation; range 0..10
     max_vertical: 0.5           # [m/s] |u_z| saturation; range 0..10
     max_accel: 2.0              # [m/s^2] largest change of any axis per second; range 0.01..50
-    k_yaw: 0.0                  # [rad/s/px] yaw rate toward the gate, beyond the paper; 0 = off
+    k_yaw: 0.005                # [rad/s/px] yaw rate toward the gate, beyond the paper; 0 = off
                                 # (the paper); range 0..1
     max_yaw_rate: 1.0           # [rad/s] |yaw rate| saturation; range 0..10
     search_after_s: 1.0         # [s] no target this long: search (slow forward, yaw);
                                 # range 0.01..3600
     search_speed: 0.3           # [m/s] forward speed while searching; range 0..10
-    search_yaw_rate: 0.5        # [rad/s] yaw rate while searching (positive = counter-clockwise
+    search_yaw_rate: 0.75       # [rad/s] yaw rate while searching (positive = counter-clockwise
                                 # seen from above); range -10..10
     land_after_s: 10.0          # [s] no target this long: land (latched); range 0.01..3600
     stale_after_s: 0.25         # [s] no detection message this long: hover; range 0.001..60

@@ -22,13 +22,18 @@ add_executable(evrace
   cmd_eval.cpp
   cmd_model.cpp
   cmd_params.cpp
+  cmd_race.cpp
+  cmd_launch.cpp
+  cmd_bench_race.cpp
+  race_setup.cpp
   progress.cpp)
 target_include_directories(evrace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(evrace PRIVATE evrace_recorder evrace_driver evrace_core evrace_events evrace_msgs
   evrace_nn evrace_sim evrace_sim_params
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 # Libraries that land with later issues (components/CMakeLists.txt adds them when present).
-foreach(lib evrace_viz evrace_detector evrace_sim_source evrace_train evrace_controller)
+foreach(lib evrace_viz evrace_detector evrace_sim_source evrace_train evrace_controller
+    evrace_planner evrace_flightsim evrace_race evrace_launch)
   if(TARGET ${lib})
     target_link_libraries(evrace PRIVATE ${lib})
   endif()

@@ -382,6 +382,7 @@ void register_bench(CLI::App& app) {
   w->callback([worker] { run_worker(*worker); });
 
   register_bench_detector(*bench);
+  register_bench_race(*bench);
 }
 
 }  // namespace evrace::tools

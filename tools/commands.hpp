@@ -20,9 +20,13 @@ void register_train(CLI::App& app);      // cmd_train.cpp: the paper's training 
 void register_eval(CLI::App& app);       // cmd_eval.cpp: average precision reports
 void register_model(CLI::App& app);      // cmd_model.cpp: `evrace model info | stamp`
 void register_params(CLI::App& app);     // cmd_params.cpp: a node's params file from its table
+void register_launch(CLI::App& app);     // cmd_launch.cpp: run a bringup file's processes (like ros2 launch)
+void register_race(CLI::App& app);       // cmd_race.cpp: one lockstep simulated race
 void register_bench(CLI::App& app);      // cmd_bench.cpp: `evrace bench transport` (decode and file figures: benchmarks/)
 
 // `evrace bench detector` (cmd_bench_detector.cpp), added to the bench subcommand by register_bench.
 void register_bench_detector(CLI::App& bench);
+// `evrace bench race` (cmd_bench_race.cpp): lockstep races on random tracks, detector vs oracle.
+void register_bench_race(CLI::App& bench);
 
 }  // namespace evrace::tools

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   evrace::tools::register_eval(app);
   evrace::tools::register_model(app);
   evrace::tools::register_params(app);
+  evrace::tools::register_launch(app);
+  evrace::tools::register_race(app);
   evrace::tools::register_bench(app);
   try {
     app.parse(argc, argv);

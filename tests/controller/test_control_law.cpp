@@ -31,7 +31,9 @@ Setpoint track(ImageBasedController& c, int64_t t0, int64_t t1, double x, double
 }
 
 TEST(ControlLaw, GivenATarget_WhenTracking_ThenThePapersLawInTheBodyFrame) {
-  ImageBasedController c(fast_params());
+  ControlParams p = fast_params();
+  p.k_yaw = 0;  // the paper's law: no yaw term
+  ImageBasedController c(p);
   // Gate right of and above the centre (120, 90): move right (y < 0) and up (z > 0).
   const Setpoint s = track(c, 0, 100 * kMs, 150, 70);
   EXPECT_EQ(s.mode, Mode::Track);
@@ -74,6 +76,17 @@ TEST(ControlLaw, GivenAYawGain_WhenTheGateIsRight_ThenTheYawRateTurnsRight) {
   EXPECT_DOUBLE_EQ(s.yaw_rate, -p.max_yaw_rate);  // 0.02 * -80 = -1.6, saturated at 1
 }
 
+TEST(Failsafe, GivenAGatePassed_WhenNoNewTarget_ThenSearchAtOnceUntilATargetComes) {
+  ImageBasedController c(fast_params());
+  track(c, 0, 100 * kMs, 120, 90);
+  c.on_gate_passed(110 * kMs);
+  Setpoint s = c.update(120 * kMs);  // long before search_after_s
+  EXPECT_EQ(s.mode, Mode::Search);
+  EXPECT_DOUBLE_EQ(s.vx, c.params().search_speed);
+  s = track(c, 130 * kMs, 150 * kMs, 120, 90);
+  EXPECT_EQ(s.mode, Mode::Track);
+}
+
 TEST(Failsafe, GivenNoTargetButFreshDetections_WhenTimePasses_ThenSearchThenLandLatched) {
   ImageBasedController c(fast_params());  // search after 1 s, land after 10 s
   track(c, 0, 100 * kMs, 120, 90);
@@ -88,7 +101,7 @@ TEST(Failsafe, GivenNoTargetButFreshDetections_WhenTimePasses_ThenSearchThenLand
   s = c.update(t);
   EXPECT_EQ(s.mode, Mode::Search);
   EXPECT_DOUBLE_EQ(s.vx, 0.3);
-  EXPECT_DOUBLE_EQ(s.yaw_rate, 0.5);
+  EXPECT_DOUBLE_EQ(s.yaw_rate, c.params().search_yaw_rate);
   for (; t < 100 * kMs + 10'000 * kMs; t += 10 * kMs) {
     c.on_detections(t);
     ASSERT_EQ(c.update(t).mode, Mode::Search) << t;

@@ -85,10 +85,20 @@ bool ImageBasedController::on_target(int64_t t_ns, double centre_x, double centr
   }
   on_detections(t_ns);
   last_target_ns_ = t_ns;
+  passed_ = false;
   target_x_ = centre_x;
   target_y_ = centre_y;
   ++counters_.targets;
   return true;
+}
+
+void ImageBasedController::on_gate_passed(int64_t t_ns) {
+  if (t_ns < last_input_ns_) {
+    ++counters_.rejected_targets;
+    return;
+  }
+  on_detections(t_ns);
+  passed_ = true;
 }
 
 void ImageBasedController::on_detections_lost(int64_t t_ns) {
@@ -110,7 +120,7 @@ Setpoint ImageBasedController::command(int64_t now_ns) const {
     s.mode = Mode::Hover;
     return s;
   }
-  if (!last_target_ns_ || since_target >= params_.search_after_s) {
+  if (!last_target_ns_ || passed_ || since_target >= params_.search_after_s) {
     s.mode = Mode::Search;
     s.vx = params_.search_speed;
     s.yaw_rate = params_.search_yaw_rate;

@@ -40,6 +40,17 @@ std::optional<Preset> parse_preset(std::string_view name) {
   return std::nullopt;
 }
 
+void apply_davis240_sensor(SimConfig& c, double threshold) {
+  c.events.threshold_on = c.events.threshold_off = threshold;
+  c.camera.hfov_deg = 60.0;
+  c.camera.vfov_deg = 50.0;
+  c.events.threshold_sigma = 0.05;
+  c.events.leak_rate_hz = 0.2;
+  c.events.shot_noise_rate_hz = 0.5;
+  c.events.hot_pixel_fraction = 5e-4;
+  c.events.hot_pixel_rate_hz = 100.0;
+}
+
 void validate(const DatasetOptions& o) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("datagen: " + what); };
   if (o.recordings < 1 || o.recordings > 100000) {
@@ -116,14 +127,7 @@ std::vector<RecordingPlan> plan_dataset(const DatasetOptions& o) {
     } else {
       // The DAVIS240 and its lens, a noisier pixel, and the paper's light levels.
       p.threshold = std::round(r.uniform(0.2, 0.4) * 100.0) / 100.0;
-      c.events.threshold_on = c.events.threshold_off = p.threshold;
-      c.camera.hfov_deg = 60.0;
-      c.camera.vfov_deg = 50.0;
-      c.events.threshold_sigma = 0.05;
-      c.events.leak_rate_hz = 0.2;
-      c.events.shot_noise_rate_hz = 0.5;
-      c.events.hot_pixel_fraction = 5e-4;
-      c.events.hot_pixel_rate_hz = 100.0;
+      apply_davis240_sensor(c, p.threshold);
       static const char* kLights[] = {"100", "50", "varied"};
       p.light = kLights[i % 3];
       if (p.light == "100") {

@@ -5,11 +5,13 @@
 // setpoint is a velocity in the body frame, ROS REP-103 FLU (x forward, y left, z up): a gate
 // right of the centre (c_x > I_cx) gives u_y < 0 (right), a gate above it (c_y < I_cy, image rows
 // grow down) gives u_z > 0 (up). Added beyond the paper: saturation per axis, a limit on how fast
-// each axis may change (acceleration), an optional yaw rate toward the gate (k_yaw; 0 = off, as in
+// each axis may change (acceleration), a yaw rate toward the gate (k_yaw; 0 = off, as in
 // the paper), and the failsafe:
 //   - detections stale (no message for stale_after_s, a missed DDS deadline, the detector's
 //     liveliness lost) -> Hover (zero velocity);
-//   - no target for search_after_s -> Search (slow forward, yaw at search_yaw_rate);
+//   - no target for search_after_s, or a gate just passed (on_gate_passed) and no new target
+//     yet -> Search (slow forward, yaw at search_yaw_rate): the next gate is rarely in view
+//     right after a passage, and flying on at race speed meets the wall;
 //   - no target for land_after_s -> Land (latched; the PX4 side sends the land command).
 // Every input is checked: a target with a non-finite or out-of-image centre, or a time going
 // backwards, is rejected and counted, never turned into a setpoint.
@@ -27,11 +29,11 @@ struct ControlParams {
   double max_lateral = 1.0;        // [m/s] |u_y| saturation
   double max_vertical = 0.5;       // [m/s] |u_z| saturation
   double max_accel = 2.0;          // [m/s^2] largest change of any axis per second
-  double k_yaw = 0.0;              // [rad/s per px] yaw toward the gate; 0 = off (the paper)
+  double k_yaw = 0.005;            // [rad/s per px] yaw toward the gate, beyond the paper; 0 = the paper
   double max_yaw_rate = 1.0;       // [rad/s] |yaw rate| saturation
   double search_after_s = 1.0;     // [s] no target this long: search
   double search_speed = 0.3;       // [m/s] forward while searching
-  double search_yaw_rate = 0.5;    // [rad/s] while searching (positive = counter-clockwise, FLU)
+  double search_yaw_rate = 0.75;   // [rad/s] while searching (positive = counter-clockwise, FLU)
   double land_after_s = 10.0;      // [s] no target this long: land
   double stale_after_s = 0.25;     // [s] no detection message this long: hover
   uint32_t image_width = 240;      // [px] the sensor (I_cx = width / 2)
@@ -67,6 +69,8 @@ class ImageBasedController {
   // The planner's target gate of the detections at t_ns: its box centre in sensor pixels.
   // Returns false (and counts it) when rejected.
   bool on_target(int64_t t_ns, double centre_x, double centre_y);
+  // The planner says the target gate is behind: search for the next one until a target comes.
+  void on_gate_passed(int64_t t_ns);
   // The detector's liveliness was lost or a deadline missed: hover until detections come again.
   void on_detections_lost(int64_t t_ns);
   // The setpoint at now_ns (a clock of the same origin as the inputs), mode by the failsafe.
@@ -87,6 +91,7 @@ class ImageBasedController {
   double target_x_ = 0, target_y_ = 0;
   bool lost_ = false;
   bool landing_ = false;
+  bool passed_ = false;  // a gate passed, no target since
   std::optional<Setpoint> last_;
   ControlCounters counters_;
 };

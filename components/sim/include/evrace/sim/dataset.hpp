@@ -51,6 +51,11 @@ struct DatasetOptions {
 // Throws std::invalid_argument naming the option and its value.
 void validate(const DatasetOptions& options);
 
+// The RealLike preset's sensor: the DAVIS240 with the paper's lens (60 x 50 deg) and its noisier
+// pixel (mismatch, leak, shot noise, hot pixels), at the given nominal contrast threshold. Also
+// the flight simulator's camera, so that the drone sees what the detector was trained on.
+void apply_davis240_sensor(SimConfig& config, double threshold);
+
 struct RecordingPlan {
   uint32_t index = 0;
   std::string split;            // "train", "val", "test"
