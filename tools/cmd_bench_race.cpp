@@ -12,6 +12,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "evrace/controller/controller_params.hpp"
 #include "evrace/flightsim/flight_camera.hpp"
 #include "race_setup.hpp"
 
@@ -29,6 +30,7 @@ struct BenchRaceOptions {
   int laps = 1;
   unsigned jobs = 2;
   std::string json;
+  std::vector<std::string> controller_overrides;  // key:=value, as `evrace race -p`
 };
 
 struct Job {
@@ -50,22 +52,30 @@ void run(const BenchRaceOptions& o) {
       for (int k = 0; k < o.tracks; ++k) jobs.push_back({g, v, k});
     }
   }
+  // The controller's params (its defaults and the overrides, checked once); v_long per job.
+  const controller::ControlParams control = controller::load_controller_params("", o.controller_overrides);
   std::vector<race::RaceResult> results(jobs.size());
   std::atomic<size_t> next{0}, done{0};
   std::mutex print;
   std::exception_ptr failure;
   auto worker = [&] {
     try {
+      std::map<std::string, GateSourceFactory> factories;  // each model loaded once per worker
       for (size_t i; (i = next++) < jobs.size();) {
         const Job& j = jobs[i];
+        auto factory = factories.find(j.gates);
+        if (factory == factories.end()) {
+          factory = factories.try_emplace(j.gates, GateSourceChoice{j.gates, o.model, 1}).first;
+        }
         race::RaceConfig c;
         c.track = flightsim::random_track(o.seed + static_cast<uint64_t>(j.track));
         c.laps = o.laps;
+        c.control = control;
         c.control.v_long = j.speed;
         c.camera = flightsim::flight_camera_config(o.light);
         c.time_limit_s = 30.0 + 60.0 * o.laps / j.speed;
-        OwnedGateSource source = make_gate_source({j.gates, o.model, 1});
-        results[i] = race::run_race(c, *source.source);
+        const std::unique_ptr<race::GateSource> source = factory->second.make();
+        results[i] = race::run_race(c, *source);
         std::lock_guard lock(print);
         fmt::print(stderr, "\r  {}/{} races", ++done, jobs.size());
       }
@@ -99,8 +109,8 @@ void run(const BenchRaceOptions& o) {
     j["track_seed"] = o.seed + static_cast<uint64_t>(jobs[i].track);
     all.push_back(j);
   }
-  fmt::print("bench race: {} random {}-gate tracks (seeds {}..{}), {} lap{}, light {:.0f} %, lockstep\n",
-             o.tracks, 4, o.seed, o.seed + static_cast<uint64_t>(o.tracks) - 1, o.laps, o.laps == 1 ? "" : "s",
+  fmt::print("bench race: {} random 4-gate tracks (seeds {}..{}), {} lap{}, light {:.0f} %, lockstep\n",
+             o.tracks, o.seed, o.seed + static_cast<uint64_t>(o.tracks) - 1, o.laps, o.laps == 1 ? "" : "s",
              100 * o.light);
   fmt::print("| gates from | speed [m/s] | gates passed in order | laps finished | crashes | mean lap [s] | wall per race [s] |\n");
   fmt::print("|---|---|---|---|---|---|---|\n");
@@ -134,6 +144,7 @@ void register_bench_race(CLI::App& bench) {
   cmd->add_option("--laps", o->laps, "Laps per race")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("-j,--jobs", o->jobs, "Races in parallel")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->add_option("--json", o->json, "Write every race's summary here");
+  cmd->add_option("-p,--param", o->controller_overrides, "Controller override key:=value (repeatable; v_long comes from --speeds)");
   cmd->callback([o] { run(*o); });
 }
 

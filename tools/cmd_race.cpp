@@ -46,12 +46,13 @@ void run(const RaceOptions& o) {
     config.control = controller::load_controller_params(o.controller_params, o.controller_overrides);
   }
   if (o.speed) config.control.v_long = *o.speed;
-  OwnedGateSource gates = make_gate_source(o.source);
+  GateSourceFactory factory(o.source);
+  const std::unique_ptr<race::GateSource> gates = factory.make();
   fmt::print("race: track {} ({} gates, {} lap{}), {} m/s, light {:.0f} %\n  gates from {}\n",
              config.track.name, config.track.gates.size(), o.laps, o.laps == 1 ? "" : "s", config.control.v_long,
-             100 * o.light, gates.description);
+             100 * o.light, factory.description());
   const bool tty = !o.quiet && isatty(fileno(stderr));
-  const race::RaceResult r = race::run_race(config, *gates.source, [&](const race::RaceStatusLine& s) {
+  const race::RaceResult r = race::run_race(config, *gates, [&](const race::RaceStatusLine& s) {
     if (!tty) return;
     fmt::print(stderr, "\r  t {:6.1f} s  {:<8} gate {}/{}  {:4.1f} m/s  {:5.1f} windows/s ", s.t_s,
                controller::phase_name(s.phase), s.gates_passed, s.gates_total, s.speed, s.windows_per_s);

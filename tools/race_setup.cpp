@@ -5,30 +5,30 @@
 #include <stdexcept>
 
 #include "evrace/detector/detection_pipeline.hpp"
-#include "evrace/detector/detector_config.hpp"
 
 namespace evrace::tools {
 
-OwnedGateSource make_gate_source(const GateSourceChoice& choice) {
-  OwnedGateSource owned;
+GateSourceFactory::GateSourceFactory(const GateSourceChoice& choice) {
   if (choice.gates == "oracle") {
-    owned.source = std::make_unique<race::OracleGates>();
-    owned.description = "oracle: the simulator's truth boxes at each window's middle";
-    return owned;
+    oracle_ = true;
+    description_ = "oracle: the simulator's truth boxes at each window's middle";
+    return;
   }
   if (choice.gates != "detector") {
     throw std::invalid_argument(
         fmt::format("--gates '{}' is not 'detector' or 'oracle'", choice.gates));
   }
-  detector::DetectorConfig config;
-  if (!choice.model.empty()) config.model = choice.model;
-  const auto path = detector::resolve_model_path(config.model);
-  owned.model = detector::load_detector_model(path, choice.threads);
-  config = detector::resolve_config(config, *owned.model);
-  owned.source = std::make_unique<race::NetworkGates>(*owned.model, config);
-  owned.description = fmt::format("detector: {} (live confidence >= {}, NMS IoU {})",
-                                  path.string(), config.confidence_threshold, config.nms_iou);
-  return owned;
+  if (!choice.model.empty()) config_.model = choice.model;
+  const auto path = detector::resolve_model_path(config_.model);
+  model_ = detector::load_detector_model(path, choice.threads);
+  config_ = detector::resolve_config(config_, *model_);
+  description_ = fmt::format("detector: {} (live confidence >= {}, NMS IoU {})", path.string(),
+                             config_.confidence_threshold, config_.nms_iou);
+}
+
+std::unique_ptr<race::GateSource> GateSourceFactory::make() {
+  if (oracle_) return std::make_unique<race::OracleGates>();
+  return std::make_unique<race::NetworkGates>(*model_, config_);
 }
 
 nlohmann::json race_json(const race::RaceResult& r) {

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "evrace/detector/detector_config.hpp"
 #include "evrace/detector/detector_model.hpp"
 #include "evrace/race/gate_source.hpp"
 #include "evrace/race/race_runner.hpp"
@@ -20,14 +21,22 @@ struct GateSourceChoice {
   int threads = 1;
 };
 
-// A gate source and what it owns (the loaded model). Throws std::runtime_error naming the model
-// file, std::invalid_argument for an unknown source name.
-struct OwnedGateSource {
-  std::unique_ptr<detector::DetectorModel> model;
-  std::unique_ptr<race::GateSource> source;
-  std::string description;  // for the log: model file, thresholds
+// Makes a fresh gate source per race from what is loaded once (the model: a race's first window
+// starts a sequence, so the recurrent state never carries from one race to the next). The
+// constructor throws std::runtime_error naming the model file, std::invalid_argument for an
+// unknown source name.
+class GateSourceFactory {
+ public:
+  explicit GateSourceFactory(const GateSourceChoice& choice);
+  std::unique_ptr<race::GateSource> make();
+  const std::string& description() const { return description_; }  // model file, thresholds
+
+ private:
+  bool oracle_ = false;
+  std::unique_ptr<detector::DetectorModel> model_;
+  detector::DetectorConfig config_;
+  std::string description_;
 };
-OwnedGateSource make_gate_source(const GateSourceChoice& choice);
 
 nlohmann::json race_json(const race::RaceResult& result);
 

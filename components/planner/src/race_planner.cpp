@@ -108,10 +108,10 @@ TargetDecision RacePlanner::on_window(int64_t t_ns, std::span<const GateBox> box
   ++counters_.windows;
   std::vector<GateBox> ok;
   for (const GateBox& b : boxes) {
-    if (valid(b) && b.score >= params_.min_score) {
-      ok.push_back(b);
-    } else if (!valid(b)) {
+    if (!valid(b)) {
       ++counters_.rejected_boxes;
+    } else if (b.score >= params_.min_score) {
+      ok.push_back(b);
     }
   }
   last_.t_ns = t_ns;

@@ -21,18 +21,19 @@ std::vector<planner::GateBox> NetworkGates::detect(const detector::WindowJob& wi
 }
 
 void OracleGates::add_truth(std::span<const events::Box> boxes) {
+  if (boxes.empty()) return;
   truth_.insert(truth_.end(), boxes.begin(), boxes.end());
-  while (!truth_.empty() && !boxes.empty() && truth_.front().t_us + 1'000'000 < boxes.back().t_us) {
-    truth_.pop_front();
-  }
+  const uint64_t newest = boxes.back().t_us;
+  const auto old = std::find_if(truth_.begin(), truth_.end(),
+                                [&](const events::Box& b) { return b.t_us + 1'000'000 >= newest; });
+  truth_.erase(truth_.begin(), old);
 }
 
 std::vector<planner::GateBox> OracleGates::detect(const detector::WindowJob& window) {
-  const std::vector<events::Box> sorted(truth_.begin(), truth_.end());
   events::LabelRule rule;
-  rule.period_us = events::label_period_us(sorted);
+  rule.period_us = events::label_period_us(truth_);
   const std::vector<events::Box> truth =
-      events::window_truth(sorted, window.first_t_ns / 1000, window.last_t_ns / 1000, rule);
+      events::window_truth(truth_, window.first_t_ns / 1000, window.last_t_ns / 1000, rule);
   std::vector<planner::GateBox> boxes;
   for (const events::Box& b : truth) {
     boxes.push_back({b.x + b.w / 2.0, b.y + b.h / 2.0, b.w, b.h, 1.0});

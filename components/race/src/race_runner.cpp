@@ -89,7 +89,7 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
   const int64_t lookahead_ns = camera.lookahead_ns();
   const int64_t limit_ns = to_ns(config.time_limit_s);
   int64_t next_control_ns = 0, next_path_ns = 0, camera_ns = 0;
-  std::optional<int64_t> racing_since_ns, finish_ns;
+  std::optional<int64_t> racing_since_ns;
   controller::Setpoint setpoint;
   planner::TargetState target_state = planner::TargetState::Searching;
   std::vector<events::Event> events;
@@ -184,7 +184,6 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
 
     if (referee.outcome() == flightsim::RaceOutcome::Crashed) break;
     if (referee.outcome() == flightsim::RaceOutcome::Finished) {
-      if (!finish_ns) finish_ns = t;
       if (!config.land_after_finish) break;
       if (link.phase() == FlightPhase::Racing) link.land(to_us(t));
     }
@@ -211,8 +210,8 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
   result.laps_done = referee.laps_done();
   result.crossings = referee.crossings();
   result.sim_time_s = static_cast<double>(t) * 1e-9;
-  if (finish_ns && racing_since_ns) {
-    result.race_time_s = static_cast<double>(*finish_ns - *racing_since_ns) * 1e-9;
+  if (referee.finish_time_s() && racing_since_ns) {
+    result.race_time_s = *referee.finish_time_s() - static_cast<double>(*racing_since_ns) * 1e-9;
   }
   result.windows = assembler.counters().windows;
   result.windows_run = detector.windows_run();

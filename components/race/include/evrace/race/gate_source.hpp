@@ -8,7 +8,6 @@
 // computation but do not depend on how long it took, so that a run is reproducible).
 
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <optional>
 #include <span>
@@ -51,7 +50,7 @@ class OracleGates : public GateSource {
   std::string name() const override { return "oracle"; }
 
  private:
-  std::deque<events::Box> truth_;  // the last second of ticks
+  std::vector<events::Box> truth_;  // the last second of ticks, in time order
 };
 
 // The detector on its own core: one window at a time, each taking latency_s of sim time; a
