@@ -30,6 +30,9 @@ set(EVRACE_MSG_TYPES
   px4_msgs/TrajectorySetpoint
   px4_msgs/OffboardControlMode
   px4_msgs/VehicleOdometry
+  px4_msgs/VehicleCommand
+  px4_msgs/VehicleCommandAck
+  px4_msgs/VehicleStatus
   evrace_msgs/TargetGate
   evrace_msgs/RaceStatus
 )

@@ -23,3 +23,15 @@ controller:
     stale_after_s: 0.25         # [s] no detection message this long: hover; range 0.001..60
     image_width: 240            # [px] sensor width (I_cx = width / 2); range 1..4096
     image_height: 180           # [px] sensor height (I_cy = height / 2); range 1..4096
+    rate_hz: 50.0               # [Hz] control ticks: offboard heartbeat, setpoint and commands (PX4
+                                # needs > 2 Hz); range 10..1000
+    land_when_finished: true    # land once the planner reports every lap flown
+    offboard:
+      preflight_s: 1.0          # [s] heartbeat stream before asking PX4 for offboard and arming;
+                                # range 0..60
+      retry_s: 1.0              # [s] between repeated mode, arm and land commands; range 0.05..60
+      takeoff_height_m: 1.5     # [m] climb to this height above the start before racing;
+                                # range 0.1..100
+      takeoff_speed: 1.0        # [m/s] climb rate; range 0.1..10
+      odometry_timeout_s: 0.5   # [s] older vehicle_odometry: hover (no heading to rotate the
+                                # setpoint with); range 0.01..60

@@ -25,6 +25,9 @@ add_executable(evrace
   cmd_race.cpp
   cmd_launch.cpp
   cmd_bench_race.cpp
+  cmd_flightsim.cpp
+  cmd_plan.cpp
+  cmd_control.cpp
   race_setup.cpp
   progress.cpp)
 target_include_directories(evrace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -33,7 +36,8 @@ target_link_libraries(evrace PRIVATE evrace_recorder evrace_driver evrace_core e
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 # Libraries that land with later issues (components/CMakeLists.txt adds them when present).
 foreach(lib evrace_viz evrace_detector evrace_sim_source evrace_train evrace_controller
-    evrace_planner evrace_flightsim evrace_race evrace_launch)
+    evrace_planner evrace_planner_node evrace_flightsim evrace_flightsim_node evrace_race
+    evrace_launch)
   if(TARGET ${lib})
     target_link_libraries(evrace PRIVATE ${lib})
   endif()

@@ -165,12 +165,20 @@ void run_live_detect(const DetectOptions& o, detector::DetectorConfig config) {
   }
   node.stop();
   const detector::DetectorNodeCounters c = node.counters();
+  const core::StatsSnapshot run = node.total_latency();
+  const core::StatsSnapshot input = node.total_input_latency();
   fmt::print("evrace detect: {} packets, {} events, {} windows: processed {}, dropped {} (latest "
              "wins); {} detections; state resets {}; lost packets {}, unknown encoding {}, decode "
              "drops {}, inference errors {}, publish failures {}\n",
              c.intake.packets, c.intake.events, c.windows_completed, c.processed, c.dropped,
              c.detections, c.sequence_resets, c.intake.seq_gaps, c.intake.unknown_encoding,
              c.intake.decode_drops, c.inference_errors, c.publish_failures);
+  if (run.window_count > 0) {
+    fmt::print("  latency: last event -> window complete (source and transport) p50 {:.2f} p99 {:.2f} ms; "
+               "complete -> published (queue and inference) p50 {:.2f} p99 {:.2f} ms over {} windows\n",
+               input.latency_p50_ms, input.latency_p99_ms, run.latency_p50_ms, run.latency_p99_ms,
+               run.window_count);
+  }
 }
 
 void run_detect(const DetectOptions& o) {

@@ -14,6 +14,8 @@
 #include "evrace/core/param_table.hpp"
 #include "evrace/detector/detector_config.hpp"
 #include "evrace/driver/driver_params.hpp"
+#include "evrace/flightsim/flightsim_params.hpp"
+#include "evrace/planner/planner_params.hpp"
 #include "evrace/recorder/player.hpp"
 #include "evrace/recorder/recorder_params.hpp"
 #include "evrace/sim/sim_params.hpp"
@@ -36,6 +38,8 @@ const std::map<std::string, Generators>& nodes() {
   static const std::map<std::string, Generators> all = {
       {"controller", generators(controller::controller_param_table())},
       {"detector", generators(detector::detector_param_table())},
+      {"planner", generators(planner::planner_param_table())},
+      {"flightsim", generators(flightsim::flightsim_param_table())},
       {"driver", generators(driver::driver_param_table())},
       {"recorder", generators(recorder::recorder_param_table())},
       {"player", generators(recorder::player_param_table())},

@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "evrace/controller/controller_params.hpp"
 #include "evrace/flightsim/flight_camera.hpp"
+#include "evrace/race/race_capture.hpp"
 #include "evrace/race/race_plot.hpp"
 #include "race_setup.hpp"
 
@@ -32,6 +33,7 @@ struct RaceOptions {
   std::string controller_params;
   std::vector<std::string> controller_overrides;
   std::string out = "evrace_race";
+  std::string capture;
   bool quiet = false;
 };
 
@@ -52,11 +54,21 @@ void run(const RaceOptions& o) {
              config.track.name, config.track.gates.size(), o.laps, o.laps == 1 ? "" : "s", config.control.v_long,
              100 * o.light, factory.description());
   const bool tty = !o.quiet && isatty(fileno(stderr));
-  const race::RaceResult r = race::run_race(config, *gates, [&](const race::RaceStatusLine& s) {
-    if (!tty) return;
-    fmt::print(stderr, "\r  t {:6.1f} s  {:<8} gate {}/{}  {:4.1f} m/s  {:5.1f} windows/s ", s.t_s,
-               controller::phase_name(s.phase), s.gates_passed, s.gates_total, s.speed, s.windows_per_s);
-  });
+  std::unique_ptr<race::BagCapture> capture;
+  if (!o.capture.empty()) capture = std::make_unique<race::BagCapture>(o.capture);
+  const race::RaceResult r = race::run_race(
+      config, *gates,
+      [&](const race::RaceStatusLine& s) {
+        if (!tty) return;
+        fmt::print(stderr, "\r  t {:6.1f} s  {:<8} gate {}/{}  {:4.1f} m/s  {:5.1f} windows/s ", s.t_s,
+                   controller::phase_name(s.phase), s.gates_passed, s.gates_total, s.speed, s.windows_per_s);
+      },
+      capture.get());
+  if (capture) {
+    capture->close();
+    fmt::print("  capture: {} ({} messages: detections, PX4 inputs and the stack's /fmu/in/* outputs)\n",
+               o.capture, capture->messages());
+  }
   if (tty) fmt::print(stderr, "\n");
   const std::filesystem::path out(o.out);
   std::filesystem::create_directories(out);
@@ -99,6 +111,9 @@ void register_race(CLI::App& app) {
   cmd->add_option("--controller-params", o->controller_params, "Controller params file (params/controller.yaml)");
   cmd->add_option("-p,--param", o->controller_overrides, "Controller override key:=value (repeatable)");
   cmd->add_option("-o,--out", o->out, "Output folder")->capture_default_str();
+  cmd->add_option("--capture", o->capture,
+                  "Also write the stack's inputs and outputs as a rosbag2 MCAP folder (must not exist; "
+                  "replayed by tests/race's golden test)");
   cmd->add_flag("-q,--quiet", o->quiet, "No status line");
   cmd->callback([o] { run(*o); });
 }

@@ -22,6 +22,9 @@ void register_model(CLI::App& app);      // cmd_model.cpp: `evrace model info | 
 void register_params(CLI::App& app);     // cmd_params.cpp: a node's params file from its table
 void register_launch(CLI::App& app);     // cmd_launch.cpp: run a bringup file's processes (like ros2 launch)
 void register_race(CLI::App& app);       // cmd_race.cpp: one lockstep simulated race
+void register_flightsim(CLI::App& app);  // cmd_flightsim.cpp: simulated PX4 drone + world + event camera over DDS
+void register_plan(CLI::App& app);       // cmd_plan.cpp: race planner participant (detections -> target gate)
+void register_control(CLI::App& app);    // cmd_control.cpp: controller participant (target -> PX4 offboard)
 void register_bench(CLI::App& app);      // cmd_bench.cpp: `evrace bench transport` (decode and file figures: benchmarks/)
 
 // `evrace bench detector` (cmd_bench_detector.cpp), added to the bench subcommand by register_bench.

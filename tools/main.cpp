@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   evrace::tools::register_params(app);
   evrace::tools::register_launch(app);
   evrace::tools::register_race(app);
+  evrace::tools::register_flightsim(app);
+  evrace::tools::register_plan(app);
+  evrace::tools::register_control(app);
   evrace::tools::register_bench(app);
   try {
     app.parse(argc, argv);

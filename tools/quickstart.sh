@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # evrace quick start: installs what evrace needs (Debian 12, as root), builds it, and then
-#   demo  runs the main job on its embedded default, or
+#   demo  runs the main job on its embedded default (the simulated race, bringup/race.yaml), or
 #   test  runs the whole test suite.
-# Usage: bash tools/quickstart.sh demo|test [extra args passed to the demo]
+# Usage: bash tools/quickstart.sh demo|test [extra args for evrace launch, e.g. --arg track=random:3]
 set -euo pipefail
 mode=${1:-}
 case "$mode" in
@@ -45,7 +45,10 @@ cmake --preset release >/dev/null
 cmake --build --preset release -j "$jobs"
 
 if [ "$mode" = demo ]; then
-  exec build/release/tools/evrace demo "$@"
+  # The main job: the simulated race as separate DDS participants (bringup/race.yaml); each run
+  # writes its picture, summary and bag under race_out/<time>/.
+  out="race_out/$(date +%Y%m%d_%H%M%S)"
+  exec build/release/tools/evrace launch bringup/race.yaml --arg "out=$out" "$@"
 else
   cd build/release
   exec ctest --output-on-failure -j "$jobs" --timeout 600

@@ -8,6 +8,7 @@ add_library(evrace_core STATIC
   src/params.cpp
   src/participant.cpp
   src/publisher.cpp
+  src/px4_messages.cpp
   src/shutdown.cpp
   src/stats.cpp
   src/subscriber.cpp

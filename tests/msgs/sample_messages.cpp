@@ -21,7 +21,10 @@
 #include "nav_msgs/msg/OdometryPubSubTypes.h"
 #include "px4_msgs/msg/OffboardControlModePubSubTypes.h"
 #include "px4_msgs/msg/TrajectorySetpointPubSubTypes.h"
+#include "px4_msgs/msg/VehicleCommandAckPubSubTypes.h"
+#include "px4_msgs/msg/VehicleCommandPubSubTypes.h"
 #include "px4_msgs/msg/VehicleOdometryPubSubTypes.h"
+#include "px4_msgs/msg/VehicleStatusPubSubTypes.h"
 #include "std_msgs/msg/HeaderPubSubTypes.h"
 #include "vision_msgs/msg/BoundingBox2DPubSubTypes.h"
 #include "vision_msgs/msg/Detection2DArrayPubSubTypes.h"
@@ -199,13 +202,88 @@ json to_json(const evrace_msgs::msg::TargetGate& m)
   return {{"header", to_json(m.header())}, {"window_start", to_json(m.window_start())},
           {"window_events", m.window_events()}, {"gate_visible", m.gate_visible()},
           {"bbox", to_json(m.bbox())}, {"score", j_float(m.score())},
-          {"detection_count", m.detection_count()}, {"gate_id", m.gate_id()}};
+          {"detection_count", m.detection_count()}, {"gate_id", m.gate_id()}, {"state", m.state()},
+          {"age_s", j_float(m.age_s())}};
 }
 json to_json(const evrace_msgs::msg::RaceStatus& m)
 {
   return {{"header", to_json(m.header())}, {"state", m.state()}, {"gate_index", m.gate_index()},
           {"gate_count", m.gate_count()}, {"lap", m.lap()}, {"lap_count", m.lap_count()},
           {"elapsed_s", j_float(m.elapsed_s())}, {"message", m.message()}};
+}
+
+json to_json(const px4_msgs::msg::VehicleCommand& m)
+{
+  return {{"timestamp", j_u64(m.timestamp())},
+          {"param1", j_float(m.param1())},
+          {"param2", j_float(m.param2())},
+          {"param3", j_float(m.param3())},
+          {"param4", j_float(m.param4())},
+          {"param5", j_float(m.param5())},
+          {"param6", j_float(m.param6())},
+          {"param7", j_float(m.param7())},
+          {"command", m.command()},
+          {"target_system", m.target_system()},
+          {"target_component", m.target_component()},
+          {"source_system", m.source_system()},
+          {"source_component", m.source_component()},
+          {"confirmation", m.confirmation()},
+          {"from_external", m.from_external()}};
+}
+json to_json(const px4_msgs::msg::VehicleCommandAck& m)
+{
+  return {{"timestamp", j_u64(m.timestamp())},
+          {"command", m.command()},
+          {"result", m.result()},
+          {"result_param1", m.result_param1()},
+          {"result_param2", m.result_param2()},
+          {"target_system", m.target_system()},
+          {"target_component", m.target_component()},
+          {"from_external", m.from_external()}};
+}
+json to_json(const px4_msgs::msg::VehicleStatus& m)
+{
+  return {{"timestamp", j_u64(m.timestamp())},
+          {"armed_time", j_u64(m.armed_time())},
+          {"takeoff_time", j_u64(m.takeoff_time())},
+          {"arming_state", m.arming_state()},
+          {"latest_arming_reason", m.latest_arming_reason()},
+          {"latest_disarming_reason", m.latest_disarming_reason()},
+          {"nav_state_timestamp", j_u64(m.nav_state_timestamp())},
+          {"nav_state_user_intention", m.nav_state_user_intention()},
+          {"nav_state", m.nav_state()},
+          {"executor_in_charge", m.executor_in_charge()},
+          {"valid_nav_states_mask", m.valid_nav_states_mask()},
+          {"can_set_nav_states_mask", m.can_set_nav_states_mask()},
+          {"failure_detector_status", m.failure_detector_status()},
+          {"hil_state", m.hil_state()},
+          {"vehicle_type", m.vehicle_type()},
+          {"failsafe", m.failsafe()},
+          {"failsafe_and_user_took_over", m.failsafe_and_user_took_over()},
+          {"failsafe_defer_state", m.failsafe_defer_state()},
+          {"gcs_connection_lost", m.gcs_connection_lost()},
+          {"gcs_connection_lost_counter", m.gcs_connection_lost_counter()},
+          {"high_latency_data_link_lost", m.high_latency_data_link_lost()},
+          {"is_vtol", m.is_vtol()},
+          {"is_vtol_tailsitter", m.is_vtol_tailsitter()},
+          {"in_transition_mode", m.in_transition_mode()},
+          {"in_transition_to_fw", m.in_transition_to_fw()},
+          {"system_type", m.system_type()},
+          {"system_id", m.system_id()},
+          {"component_id", m.component_id()},
+          {"safety_button_available", m.safety_button_available()},
+          {"safety_off", m.safety_off()},
+          {"power_input_valid", m.power_input_valid()},
+          {"usb_connected", m.usb_connected()},
+          {"open_drone_id_system_present", m.open_drone_id_system_present()},
+          {"open_drone_id_system_healthy", m.open_drone_id_system_healthy()},
+          {"parachute_system_present", m.parachute_system_present()},
+          {"parachute_system_healthy", m.parachute_system_healthy()},
+          {"avoidance_system_required", m.avoidance_system_required()},
+          {"avoidance_system_valid", m.avoidance_system_valid()},
+          {"rc_calibration_in_progress", m.rc_calibration_in_progress()},
+          {"calibration_enabled", m.calibration_enabled()},
+          {"pre_flight_checks_pass", m.pre_flight_checks_pass()}};
 }
 
 // ---- Samples: every field non-default; 64-bit values beyond 2^53, odd lengths for padding ----
@@ -488,6 +566,8 @@ evrace_msgs::msg::TargetGate sample_target_gate()
   g.score(0.8125F);
   g.detection_count(2);
   g.gate_id(-1);
+  g.state(evrace_msgs::msg::TargetGate_Constants::STATE_HOLDING);
+  g.age_s(0.375F);
   return g;
 }
 
@@ -503,6 +583,88 @@ evrace_msgs::msg::RaceStatus sample_race_status()
   s.elapsed_s(12.345);
   s.message("lap 2 of 2");
   return s;
+}
+
+px4_msgs::msg::VehicleCommand sample_vehicle_command()
+{
+  px4_msgs::msg::VehicleCommand m;
+  m.timestamp((std::uint64_t{1} << 53) + 1);
+  m.param1(2.25F);
+  m.param2(3.25F);
+  m.param3(4.25F);
+  m.param4(5.25F);
+  m.param5(6.0000001);
+  m.param6(7.0000001);
+  m.param7(8.25F);
+  m.command(900027U);
+  m.target_system(10);
+  m.target_component(11);
+  m.source_system(12);
+  m.source_component(13000);
+  m.confirmation(14);
+  m.from_external(true);
+  return m;
+}
+
+px4_msgs::msg::VehicleCommandAck sample_vehicle_command_ack()
+{
+  px4_msgs::msg::VehicleCommandAck m;
+  m.timestamp((std::uint64_t{1} << 53) + 1);
+  m.command(200006U);
+  m.result(3);
+  m.result_param1(4);
+  m.result_param2(-500015);
+  m.target_system(6);
+  m.target_component(7000);
+  m.from_external(true);
+  return m;
+}
+
+px4_msgs::msg::VehicleStatus sample_vehicle_status()
+{
+  px4_msgs::msg::VehicleStatus m;
+  m.timestamp((std::uint64_t{1} << 53) + 1);
+  m.armed_time((std::uint64_t{1} << 53) + 2);
+  m.takeoff_time((std::uint64_t{1} << 53) + 3);
+  m.arming_state(4);
+  m.latest_arming_reason(5);
+  m.latest_disarming_reason(6);
+  m.nav_state_timestamp((std::uint64_t{1} << 53) + 7);
+  m.nav_state_user_intention(8);
+  m.nav_state(9);
+  m.executor_in_charge(10);
+  m.valid_nav_states_mask(1100033U);
+  m.can_set_nav_states_mask(1200036U);
+  m.failure_detector_status(13000);
+  m.hil_state(14);
+  m.vehicle_type(15);
+  m.failsafe(true);
+  m.failsafe_and_user_took_over(true);
+  m.failsafe_defer_state(18);
+  m.gcs_connection_lost(true);
+  m.gcs_connection_lost_counter(20);
+  m.high_latency_data_link_lost(true);
+  m.is_vtol(true);
+  m.is_vtol_tailsitter(true);
+  m.in_transition_mode(true);
+  m.in_transition_to_fw(true);
+  m.system_type(26);
+  m.system_id(27);
+  m.component_id(28);
+  m.safety_button_available(true);
+  m.safety_off(true);
+  m.power_input_valid(true);
+  m.usb_connected(true);
+  m.open_drone_id_system_present(true);
+  m.open_drone_id_system_healthy(true);
+  m.parachute_system_present(true);
+  m.parachute_system_healthy(true);
+  m.avoidance_system_required(true);
+  m.avoidance_system_valid(true);
+  m.rc_calibration_in_progress(true);
+  m.calibration_enabled(true);
+  m.pre_flight_checks_pass(true);
+  return m;
 }
 
 template <class PubSub, class T>
@@ -603,6 +765,12 @@ const std::vector<TypeCase>& all_type_cases()
           "evrace_msgs/msg/TargetGate", "", sample_target_gate),
       make_case<evrace_msgs::msg::RaceStatusPubSubType, evrace_msgs::msg::RaceStatus>(
           "evrace_msgs/msg/RaceStatus", "", sample_race_status),
+      make_case<px4_msgs::msg::VehicleCommandPubSubType, px4_msgs::msg::VehicleCommand>(
+          "px4_msgs/msg/VehicleCommand", "", sample_vehicle_command),
+      make_case<px4_msgs::msg::VehicleCommandAckPubSubType, px4_msgs::msg::VehicleCommandAck>(
+          "px4_msgs/msg/VehicleCommandAck", "", sample_vehicle_command_ack),
+      make_case<px4_msgs::msg::VehicleStatusPubSubType, px4_msgs::msg::VehicleStatus>(
+          "px4_msgs/msg/VehicleStatus", "", sample_vehicle_status),
       // Variants.
       make_case<diagnostic_msgs::msg::KeyValuePubSubType, diagnostic_msgs::msg::KeyValue>(
           "diagnostic_msgs/msg/KeyValue", "utf8",  // ROS 2 strings are UTF-8: length counts bytes

@@ -47,7 +47,7 @@ TEST(TypeNames, GivenEveryGeneratedPubSubType_WhenNamed_ThenNameIsRos2DdsName)
 TEST(TypeNames, GivenTypeList_WhenListed_ThenEachTypeOnceWithItsOwnText)
 {
   const auto names = ros2_type_names();
-  EXPECT_EQ(names.size(), 27U);
+  EXPECT_EQ(names.size(), 30U);
   for (std::size_t i = 0; i < names.size(); ++i) {
     for (std::size_t j = i + 1; j < names.size(); ++j) {
       EXPECT_NE(names[i], names[j]);

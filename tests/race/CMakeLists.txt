@@ -1,10 +1,21 @@
 # Closed-loop tests: the offboard link against the PX4 emulator, the timed detector, and a short
-# lockstep race (one gate, oracle) that must pass the gate, reproducibly.
+# lockstep race (one gate, oracle) that must pass the gate, reproducibly; the golden capture's
+# replay into the stack (golden/, made by `evrace race --capture`).
 if(NOT TARGET evrace_race)
   return()
 endif()
 file(GLOB EVRACE_TEST_RACE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(test_race ${EVRACE_TEST_RACE_SOURCES})
-target_link_libraries(test_race PRIVATE evrace_race evrace_flightsim GTest::gtest_main)
+target_link_libraries(test_race PRIVATE evrace_race evrace_flightsim evrace_bag GTest::gtest_main)
+target_compile_definitions(test_race PRIVATE EVRACE_RACE_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 evrace_warnings(test_race)
 gtest_discover_tests(test_race DISCOVERY_TIMEOUT 60)
+
+# The closed loop over DDS, as separate processes (evrace launch): flight simulator, planner on
+# the simulator's truth boxes, controller; one gate; must finish (exit 0). Real time, ~10 s. Its
+# own domain (231): the other DDS tests pick domains 1..230 from their pid, so never this one.
+add_test(NAME race.dds_oracle_one_gate
+  COMMAND $<TARGET_FILE:evrace> launch bringup/race_oracle.yaml --arg track=random:3:1
+    --arg out=${CMAKE_CURRENT_BINARY_DIR}/dds_oracle_one_gate --arg time_limit_s=40 --no-color
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(race.dds_oracle_one_gate PROPERTIES ENVIRONMENT "ROS_DOMAIN_ID=231" TIMEOUT 180)

@@ -17,6 +17,8 @@
 #include "evrace/core/params.hpp"
 #include "evrace/detector/detector_config.hpp"
 #include "evrace/driver/driver_params.hpp"
+#include "evrace/flightsim/flightsim_params.hpp"
+#include "evrace/planner/planner_params.hpp"
 #include "evrace/recorder/player.hpp"
 #include "evrace/recorder/recorder_params.hpp"
 #include "evrace/sim/sim_params.hpp"
@@ -65,9 +67,15 @@ Node node(const std::string& readme, const core::ParamTable<Config>& table,
 
 std::vector<Node> nodes() {
   return {
-      node<controller::ControlParams>(
+      node<controller::ControllerNodeParams>(
           "controller", controller::controller_param_table(),
-          [](core::ParamFile& f) { return controller::load_controller_params(f); }),
+          [](core::ParamFile& f) { return controller::load_controller_node_params(f); }),
+      node<flightsim::FlightsimParams>(
+          "flightsim", flightsim::flightsim_param_table(),
+          [](core::ParamFile& f) { return flightsim::load_flightsim_params(f); }),
+      node<planner::PlannerNodeParams>(
+          "planner", planner::planner_param_table(),
+          [](core::ParamFile& f) { return planner::load_planner_params(f); }),
       node<detector::DetectorConfig>(
           "detector", detector::detector_param_table(),
           [](core::ParamFile& f) { return detector::load_detector_config(f); }),
@@ -130,7 +138,8 @@ TEST_P(ParamTables, GivenTheGeneratedFile_WhenLoadedByTheNode_ThenEveryFieldIsTh
 }
 
 INSTANTIATE_TEST_SUITE_P(Nodes, ParamTables,
-                         testing::Values("controller", "detector", "driver", "recorder", "player", "sim"));
+                         testing::Values("controller", "detector", "driver", "recorder", "player", "sim",
+                                         "planner", "flightsim"));
 
 std::string detector_error(const std::vector<std::string>& overrides) {
   try {

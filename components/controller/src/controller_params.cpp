@@ -19,50 +19,72 @@ constexpr const char* kParamsHeader =
 
 }  // namespace
 
-const core::ParamTable<ControlParams>& controller_param_table() {
+const core::ParamTable<ControllerNodeParams>& controller_param_table() {
+  using N = ControllerNodeParams;
   using P = ControlParams;
+  using O = OffboardLinkParams;
+  using core::member_path;
   using core::Range;
-  static const core::ParamTable<P> table = [] {
-    core::ParamTable<P> t("controller", kParamsHeader);
-    t.add("v_long", &P::v_long, "m/s", Range{0, 10}, "forward speed while tracking (the paper's 1 m/s)");
-    t.add("k_lat", &P::k_lat, "m/s/px", Range{0, 1}, "lateral gain: u_y = k_lat (I_cx - c_x)");
-    t.add("k_ver", &P::k_ver, "m/s/px", Range{0, 1}, "vertical gain: u_z = k_ver (I_cy - c_y)");
-    t.add("max_lateral", &P::max_lateral, "m/s", Range{0, 10}, "|u_y| saturation");
-    t.add("max_vertical", &P::max_vertical, "m/s", Range{0, 10}, "|u_z| saturation");
-    t.add("max_accel", &P::max_accel, "m/s^2", Range{0.01, 50}, "largest change of any axis per second");
-    t.add("k_yaw", &P::k_yaw, "rad/s/px", Range{0, 1},
+  static const core::ParamTable<N> table = [] {
+    core::ParamTable<N> t("controller", kParamsHeader);
+    t.add("v_long", member_path(&N::law, &P::v_long), "m/s", Range{0, 10}, "forward speed while tracking (the paper's 1 m/s)");
+    t.add("k_lat", member_path(&N::law, &P::k_lat), "m/s/px", Range{0, 1}, "lateral gain: u_y = k_lat (I_cx - c_x)");
+    t.add("k_ver", member_path(&N::law, &P::k_ver), "m/s/px", Range{0, 1}, "vertical gain: u_z = k_ver (I_cy - c_y)");
+    t.add("max_lateral", member_path(&N::law, &P::max_lateral), "m/s", Range{0, 10}, "|u_y| saturation");
+    t.add("max_vertical", member_path(&N::law, &P::max_vertical), "m/s", Range{0, 10}, "|u_z| saturation");
+    t.add("max_accel", member_path(&N::law, &P::max_accel), "m/s^2", Range{0.01, 50}, "largest change of any axis per second");
+    t.add("k_yaw", member_path(&N::law, &P::k_yaw), "rad/s/px", Range{0, 1},
           "yaw rate toward the gate, beyond the paper; 0 = off (the paper)");
-    t.add("max_yaw_rate", &P::max_yaw_rate, "rad/s", Range{0, 10}, "|yaw rate| saturation");
-    t.add("search_after_s", &P::search_after_s, "s", Range{0.01, 3600},
+    t.add("max_yaw_rate", member_path(&N::law, &P::max_yaw_rate), "rad/s", Range{0, 10}, "|yaw rate| saturation");
+    t.add("search_after_s", member_path(&N::law, &P::search_after_s), "s", Range{0.01, 3600},
           "no target this long: search (slow forward, yaw)");
-    t.add("search_speed", &P::search_speed, "m/s", Range{0, 10}, "forward speed while searching");
-    t.add("search_yaw_rate", &P::search_yaw_rate, "rad/s", Range{-10, 10},
+    t.add("search_speed", member_path(&N::law, &P::search_speed), "m/s", Range{0, 10}, "forward speed while searching");
+    t.add("search_yaw_rate", member_path(&N::law, &P::search_yaw_rate), "rad/s", Range{-10, 10},
           "yaw rate while searching (positive = counter-clockwise seen from above)");
-    t.add("land_after_s", &P::land_after_s, "s", Range{0.01, 3600}, "no target this long: land (latched)");
-    t.add("stale_after_s", &P::stale_after_s, "s", Range{0.001, 60}, "no detection message this long: hover");
-    t.add("image_width", &P::image_width, "px", Range{1, 4096}, "sensor width (I_cx = width / 2)");
-    t.add("image_height", &P::image_height, "px", Range{1, 4096}, "sensor height (I_cy = height / 2)");
+    t.add("land_after_s", member_path(&N::law, &P::land_after_s), "s", Range{0.01, 3600}, "no target this long: land (latched)");
+    t.add("stale_after_s", member_path(&N::law, &P::stale_after_s), "s", Range{0.001, 60}, "no detection message this long: hover");
+    t.add("image_width", member_path(&N::law, &P::image_width), "px", Range{1, 4096}, "sensor width (I_cx = width / 2)");
+    t.add("image_height", member_path(&N::law, &P::image_height), "px", Range{1, 4096}, "sensor height (I_cy = height / 2)");
+    t.add("rate_hz", &N::rate_hz, "Hz", Range{10, 1000},
+          "control ticks: offboard heartbeat, setpoint and commands (PX4 needs > 2 Hz)");
+    t.add("land_when_finished", &N::land_when_finished, "",
+          "land once the planner reports every lap flown");
+    t.add("offboard.preflight_s", member_path(&N::offboard, &O::preflight_s), "s", Range{0, 60},
+          "heartbeat stream before asking PX4 for offboard and arming");
+    t.add("offboard.retry_s", member_path(&N::offboard, &O::retry_s), "s", Range{0.05, 60},
+          "between repeated mode, arm and land commands");
+    t.add("offboard.takeoff_height_m", member_path(&N::offboard, &O::takeoff_height_m), "m",
+          Range{0.1, 100}, "climb to this height above the start before racing");
+    t.add("offboard.takeoff_speed", member_path(&N::offboard, &O::takeoff_speed), "m/s",
+          Range{0.1, 10}, "climb rate");
+    t.add("offboard.odometry_timeout_s", member_path(&N::offboard, &O::odometry_timeout_s), "s",
+          Range{0.01, 60}, "older vehicle_odometry: hover (no heading to rotate the setpoint with)");
     return t;
   }();
   return table;
 }
 
-ControlParams load_controller_params(core::ParamFile& f) {
-  ControlParams p = controller_param_table().load(f);
+ControllerNodeParams load_controller_node_params(core::ParamFile& f) {
+  ControllerNodeParams p = controller_param_table().load(f);
   f.finish();
   try {
-    validate(p);
+    validate(p.law);
   } catch (const std::invalid_argument& e) {
     throw core::ParamError(fmt::format("{}: {}", f.source(), e.what()));
   }
   return p;
 }
 
-ControlParams load_controller_params(const std::string& path, const std::vector<std::string>& overrides) {
+ControllerNodeParams load_controller_node_params(const std::string& path,
+                                                 const std::vector<std::string>& overrides) {
   core::ParamFile f =
       path.empty() ? core::ParamFile::empty("controller") : core::ParamFile::load(path, "controller");
   f.apply_overrides(overrides);
-  return load_controller_params(f);
+  return load_controller_node_params(f);
+}
+
+ControlParams load_controller_params(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_controller_node_params(path, overrides).law;
 }
 
 }  // namespace evrace::controller

@@ -73,8 +73,10 @@ void DetectorNode::on_packet(const event_camera_msgs::msg::EventPacket& msg) {
   if (intake_.counters().seq_gaps > gaps) latency_.add_drop("lost_packets", intake_.counters().seq_gaps - gaps);
   if (intake_.counters().unknown_encoding > unknown) latency_.add_drop("unknown_encoding");
   const int64_t now = core::monotonic_ns();
+  const int64_t wall_now = core::now_ns();
   for (WindowJob& job : jobs_) {
     job.completed_ns = now;
+    input_latency_.record(wall_now - job.stamp_ns, 1);
     const uint64_t dropped = queue_.dropped();
     queue_.put(std::move(job));
     if (queue_.dropped() > dropped) {
@@ -98,6 +100,7 @@ void DetectorNode::run() {
       const int64_t latency = core::monotonic_ns() - job->completed_ns;
       latency_.record(latency, result.detections.size());
       status_latency_.record(latency, result.detections.size());
+      total_latency_.record(latency, result.detections.size());
       processed_.fetch_add(1);
       detections_.fetch_add(result.detections.size());
     } catch (const std::exception& e) {

@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include "evrace/flightsim/flight_camera.hpp"
+#include "evrace/race/race_capture.hpp"
+#include "evrace/race/race_stack.hpp"
 
 namespace evrace::race {
 
@@ -36,6 +38,23 @@ void check_config(const RaceConfig& c) {
 
 }  // namespace
 
+StackConfig race_stack_config(const RaceConfig& config) {
+  const uint32_t width = config.camera.camera.width, height = config.camera.camera.height;
+  StackConfig s;
+  s.planner = config.planner;
+  s.planner.gate_count = static_cast<uint32_t>(config.track.gates.size());
+  s.planner.laps = static_cast<uint32_t>(config.laps);
+  s.planner.image_width = width;
+  s.planner.image_height = height;
+  s.planner.hold_s = config.hold_distance_m / config.control.v_long;
+  s.control = config.control;
+  s.control.image_width = width;
+  s.control.image_height = height;
+  s.link = config.link;
+  s.land_after_finish = config.land_after_finish;
+  return s;
+}
+
 RaceConfig::RaceConfig() : track(flightsim::paper_track()), camera(flightsim::flight_camera_config()) {}
 
 std::string_view race_end_name(RaceEnd end) {
@@ -48,7 +67,8 @@ std::string_view race_end_name(RaceEnd end) {
   return "?";
 }
 
-RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgress& progress) {
+RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgress& progress,
+                    RaceCapture* capture) {
   check_config(config);
   const auto wall0 = std::chrono::steady_clock::now();
   const flightsim::Track& track = config.track;
@@ -63,18 +83,12 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
   flightsim::Referee referee(track, referee_params);
   flightsim::FlightCamera camera(track, config.camera);
 
-  planner::PlannerParams planner_params = config.planner;
-  planner_params.gate_count = static_cast<uint32_t>(track.gates.size());
-  planner_params.laps = static_cast<uint32_t>(config.laps);
-  planner_params.image_width = camera.resolution().width;
-  planner_params.image_height = camera.resolution().height;
-  planner_params.hold_s = config.hold_distance_m / config.control.v_long;
-  planner::RacePlanner planner(planner_params);
-  controller::ControlParams control_params = config.control;
-  control_params.image_width = camera.resolution().width;
-  control_params.image_height = camera.resolution().height;
-  controller::ImageBasedController control(control_params);
-  controller::OffboardLink link(config.link);
+  const StackConfig stack_config = race_stack_config(config);
+  if (stack_config.planner.image_width != camera.resolution().width ||
+      stack_config.planner.image_height != camera.resolution().height) {
+    throw std::logic_error("race: the camera's resolution is not the configured one");
+  }
+  RaceStack stack(stack_config);
   detector::WindowAssembler assembler(config.window_events, to_ns(0.1));
   TimedDetector detector(gates, config.timing);
 
@@ -90,7 +104,6 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
   const int64_t limit_ns = to_ns(config.time_limit_s);
   int64_t next_control_ns = 0, next_path_ns = 0, camera_ns = 0;
   std::optional<int64_t> racing_since_ns;
-  controller::Setpoint setpoint;
   planner::TargetState target_state = planner::TargetState::Searching;
   std::vector<events::Event> events;
   std::vector<events::Box> truth;
@@ -100,24 +113,19 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
   double windows_per_s = 0;
 
   camera.add_pose(0.0, copter.pose());
-  link.start(0);
+  stack.start(0);
   int64_t t = 0;
   for (; t < limit_ns; ) {
     // Control tick: what PX4 reports, the law, the link's messages to PX4.
     if (t >= next_control_ns) {
       next_control_ns += control_period_ns;
       const uint64_t now_us = to_us(t);
-      link.on_odometry(flightsim::odometry_message(copter.state(), copter.pose(), now_us), now_us);
-      link.on_status(px4.status(now_us));
-      if (link.phase() == FlightPhase::Racing) {
-        if (!racing_since_ns) racing_since_ns = t;
-        setpoint = control.update(t);
-        if (setpoint.mode == controller::Mode::Land) {
-          if (result.reason.empty()) result.reason = "the controller's failsafe landed (no target)";
-          link.land(now_us);
-        }
-      }
-      const controller::OffboardOutputs out = link.tick(now_us, setpoint);
+      const core::px4::VehicleOdometry odometry =
+          flightsim::odometry_message(copter.state(), copter.pose(), now_us);
+      const core::px4::VehicleStatus status = px4.status(now_us);
+      if (stack.phase() == FlightPhase::Racing && !racing_since_ns) racing_since_ns = t;
+      const controller::OffboardOutputs out = stack.tick(t, odometry, status);
+      if (capture) capture->on_tick(t, odometry, status, out);
       px4.on_offboard_control_mode(out.heartbeat, now_us);
       px4.on_trajectory_setpoint(out.setpoint, now_us);
       for (const auto& cmd : out.commands) px4.on_vehicle_command(cmd, now_us, copter.state().on_ground);
@@ -129,7 +137,7 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
     t += dt_ns;
     camera.add_pose(static_cast<double>(t) * 1e-9, copter.pose());
     referee.update(static_cast<double>(t) * 1e-9, before, copter.state().position,
-                   link.phase() == FlightPhase::Racing);
+                   stack.phase() == FlightPhase::Racing);
 
     // Camera (behind by the lookahead), windows, detector, planner, controller inputs.
     if (t - lookahead_ns > camera_ns) {
@@ -145,18 +153,13 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
     }
     for (const TimedDetector::Result& r : detector.advance(t)) {
       ++windows_last_second;
-      const planner::TargetDecision d = planner.on_window(r.window_last_ns, r.boxes);
+      if (capture) capture->on_detections(t, r.window_last_ns, r.boxes);
+      const planner::TargetDecision d = stack.on_detections(t, r.window_last_ns, r.boxes);
       target_state = d.state;
       result.decisions.push_back({static_cast<double>(t) * 1e-9,
                                   static_cast<double>(r.window_last_ns) * 1e-9, d.state, d.target,
                                   d.detection_count});
       if (d.state == planner::TargetState::Tracking) ++result.windows_with_target;
-      control.on_detections(t);
-      if (d.state == planner::TargetState::Passed) control.on_gate_passed(t);
-      if (d.target) control.on_target(t, d.target->cx, d.target->cy);
-      if (d.finished && link.phase() == FlightPhase::Racing && config.land_after_finish) {
-        link.land(to_us(t));
-      }
     }
     if (t - rate_window_start_ns >= 1'000'000'000) {
       windows_per_s = static_cast<double>(windows_last_second) * 1e9 /
@@ -172,22 +175,22 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
       s.position = copter.state().position;
       s.yaw = copter.state().yaw;
       s.speed = copter.state().velocity.norm();
-      s.phase = link.phase();
+      s.phase = stack.phase();
       s.target = target_state;
-      s.mode = setpoint.mode;
+      s.mode = stack.setpoint().mode;
       result.path.push_back(s);
       if (progress) {
         progress({s.t_s, referee.gates_in_order(), result.gates_total, s.speed, windows_per_s,
-                  link.phase()});
+                  stack.phase()});
       }
     }
 
     if (referee.outcome() == flightsim::RaceOutcome::Crashed) break;
     if (referee.outcome() == flightsim::RaceOutcome::Finished) {
       if (!config.land_after_finish) break;
-      if (link.phase() == FlightPhase::Racing) link.land(to_us(t));
+      if (stack.phase() == FlightPhase::Racing) stack.land(t);
     }
-    if (link.phase() == FlightPhase::Landed) break;
+    if (stack.phase() == FlightPhase::Landed) break;
   }
 
   switch (referee.outcome()) {
@@ -200,7 +203,7 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
       result.reason.clear();
       break;
     case flightsim::RaceOutcome::Flying:
-      result.end = link.phase() == FlightPhase::Landed ? RaceEnd::Landed : RaceEnd::Timeout;
+      result.end = stack.phase() == FlightPhase::Landed ? RaceEnd::Landed : RaceEnd::Timeout;
       if (result.end == RaceEnd::Timeout) {
         result.reason = fmt::format("time limit {} s", config.time_limit_s);
       }
@@ -216,10 +219,11 @@ RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgr
   result.windows = assembler.counters().windows;
   result.windows_run = detector.windows_run();
   result.windows_skipped = detector.windows_skipped();
-  result.planner = planner.counters();
-  result.control = control.counters();
+  result.planner = stack.planner().counters();
+  result.control = stack.control().counters();
   result.px4 = px4.counters();
-  result.planner_gates_passed = planner.last().gates_passed;
+  result.planner_gates_passed = stack.planner().last().gates_passed;
+  if (result.end == RaceEnd::Landed && result.reason.empty()) result.reason = stack.failsafe_reason();
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
 }

@@ -78,6 +78,11 @@ class DetectorNode {
   DetectorNodeCounters counters() const;
   // Latency from window completion (last event decoded) to publish, per status window / whole run.
   core::StatsSnapshot take_latency_window();
+  // Over the whole run (call once, at the end): window completion -> published (queue and
+  // inference), and the window's last event (its stamp, the source's clock) -> completion (the
+  // source's own lag and the transport).
+  core::StatsSnapshot total_latency() { return total_latency_.take(); }
+  core::StatsSnapshot total_input_latency() { return input_latency_.take(); }
   int matched_publishers() const { return subscriber_ ? subscriber_->matched() : 0; }
   int matched_subscribers() const { return publisher_->matched(); }
   bool wait_for_matched_subscribers(int count, std::chrono::milliseconds timeout) const {
@@ -102,6 +107,8 @@ class DetectorNode {
   std::string input_topic_;
   core::RateLatencyStats latency_;        // diagnostics stream "windows"
   core::RateLatencyStats status_latency_;  // the same, for the status line
+  core::RateLatencyStats total_latency_;   // the same, over the run
+  core::RateLatencyStats input_latency_;   // stamp (system clock) -> window completed
   std::unique_ptr<core::DiagnosticsPublisher> diagnostics_;
 
   mutable std::mutex intake_mutex_;

@@ -4,6 +4,7 @@
 // planner -> image-based controller -> PX4 offboard link) advanced together, without DDS.
 // Deterministic: the same configuration and gate source give the same flight, bit for bit
 // (the detector's latency is modelled by DetectorTiming, not measured).
+// The stack is race_stack.hpp's RaceStack.
 // Per physics step (physics_dt_s): PX4 emulator -> multicopter -> camera pose -> referee; the
 // camera runs lookahead_ns behind (it needs poses ahead of the events it makes), completed
 // windows go to the timed detector, its results to the planner and the controller as they are
@@ -25,6 +26,7 @@
 #include "evrace/flightsim/track.hpp"
 #include "evrace/planner/race_planner.hpp"
 #include "evrace/race/gate_source.hpp"
+#include "evrace/race/race_stack.hpp"
 #include "evrace/sim/simulator.hpp"
 
 namespace evrace::race {
@@ -110,7 +112,15 @@ struct RaceResult {
 
 using RaceProgress = std::function<void(const RaceStatusLine&)>;
 
+class RaceCapture;  // race_capture.hpp: the stack's inputs and outputs, e.g. into a bag
+
+// The stack a race flies: the planner with the track's gate count, the laps, the camera's image
+// and hold_s = hold_distance_m / v_long; the law with the camera's image. (A capture's replay
+// needs the same.)
+StackConfig race_stack_config(const RaceConfig& config);
+
 // Throws std::invalid_argument for a bad configuration (naming the field).
-RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgress& progress = {});
+RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgress& progress = {},
+                    RaceCapture* capture = nullptr);
 
 }  // namespace evrace::race
