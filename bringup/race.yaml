@@ -3,12 +3,14 @@
 #   flightsim (PX4 + the room + the DAVIS240 event camera) -> /event_camera/events
 #   -> detector (shipped model, one core) -> /detector/detections
 #   -> planner -> /planner/target -> controller -> /fmu/in/* (PX4 offboard) -> flightsim,
-# with the recorder capturing every topic but the event stream into a rosbag2 MCAP folder. The
+# with the recorder capturing every topic but the event stream into a rosbag2 MCAP folder and the
+# monitor printing one status line per second (the others print their summaries at the end). The
 # flight simulator is the referee: when the race ends (finished, crashed, time limit) it writes
-# ${out}/trajectory.png and ${out}/flightsim.json and exits (0 whatever the outcome: the summary
+# ${out}/trajectory.png, ${out}/race.avi (event frames, boxes, target) and ${out}/flightsim.json
+# and exits (0 whatever the outcome: the summary
 # says it), and the launcher stops the rest.
 # `--host drone` starts what would fly (flightsim stands in for PX4 and the camera), `--host
-# ground` the recorder.
+# ground` the monitor and the recorder.
 launch:
   description: "simulated race: flightsim -> detector -> planner -> controller over Fast DDS, recorded"
   args:
@@ -21,7 +23,7 @@ launch:
     - name: flightsim            # the vehicle and the world; its end is the race's end
       host: drone
       command: [evrace, flightsim, --params, params/flightsim.yaml, --track, "${track}",
-                --laps, "${laps}", --out, "${out}", --any-end-ok]
+                --laps, "${laps}", --out, "${out}", --video, --any-end-ok, --quiet]
       required: true
       delay_s: 1.0               # the detector loads its model meanwhile
     - name: detector             # EventPacket in, vision_msgs/Detection2DArray out, one core
@@ -33,7 +35,10 @@ launch:
       command: [evrace, plan, --params, params/planner.yaml, --laps, "${laps}", --quiet]
     - name: controller           # target -> PX4 offboard (arm, take off, velocity setpoints, land)
       host: drone
-      command: [evrace, control, --params, params/controller.yaml, --speed, "${speed}"]
+      command: [evrace, control, --params, params/controller.yaml, --speed, "${speed}", --quiet]
+    - name: monitor              # the one status line: referee state, gate k/N, speed, detections/s,
+      host: ground               # the planner's target, event -> setpoint latency
+      command: [evrace, monitor]
     - name: recorder             # every topic of the loop, without the event stream (MB/s)
       host: ground
       command: [evrace, record, -o, "${out}/bag", --quiet,

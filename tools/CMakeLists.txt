@@ -25,9 +25,11 @@ add_executable(evrace
   cmd_race.cpp
   cmd_launch.cpp
   cmd_bench_race.cpp
+  cmd_bench_spin.cpp
   cmd_flightsim.cpp
   cmd_plan.cpp
   cmd_control.cpp
+  cmd_monitor.cpp
   race_setup.cpp
   progress.cpp)
 target_include_directories(evrace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

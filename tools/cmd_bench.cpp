@@ -383,6 +383,7 @@ void register_bench(CLI::App& app) {
 
   register_bench_detector(*bench);
   register_bench_race(*bench);
+  register_bench_spin(*bench);
 }
 
 }  // namespace evrace::tools

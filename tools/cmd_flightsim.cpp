@@ -45,6 +45,7 @@ struct FlightsimOptions {
   std::string qos_file;
   bool quiet = false;
   bool any_end_ok = false;
+  bool video = false;
 };
 
 // CLI flags become ParamFile overrides, so they get the same checks and messages as the YAML.
@@ -168,6 +169,10 @@ void run_flightsim(const FlightsimOptions& o) {
   options.participant.ns = o.ns;
   options.participant.remaps = o.remaps;
   options.participant.profiles_file = o.qos_file;
+  if (o.video && !o.out.empty()) {
+    fs::create_directories(o.out);
+    options.video = fs::path(o.out) / "race.avi";
+  }
   flightsim::FlightsimNode node(params, options);
   const flightsim::Track& track = node.track();
   fmt::print("evrace flightsim: track {} ({} gates, {} lap{}), light {:.0f} %, camera {}x{}, physics "
@@ -239,6 +244,10 @@ void run_flightsim(const FlightsimOptions& o) {
     }
     race::write_race_plot(track, to_race_result(r), png);
     fmt::print("  wrote {} and {}\n", json.string(), png.string());
+    if (o.video) {
+      fmt::print("  wrote {} ({} frames, {} dropped)\n", (out / "race.avi").string(), r.counters.video_frames,
+                 r.counters.video_dropped);
+    }
   }
   std::fflush(stdout);
   if (r.end != flightsim::FlightsimEnd::Finished && !o.any_end_ok) throw CLI::RuntimeError(kExitRaceNotFinished);
@@ -268,6 +277,9 @@ void register_flightsim(CLI::App& app) {
   cmd->add_option("--remap", o->remaps, "ROS remapping from:=to (repeatable)");
   cmd->add_option("--qos-file", o->qos_file, "Fast DDS XML profiles (default params/qos/evrace_qos.xml)");
   cmd->add_flag("--quiet", o->quiet, "No per-second status lines");
+  cmd->add_flag("--video", o->video,
+                "Also write OUT/race.avi: the event frames with the detector's boxes, the planner's "
+                "target and the truth (15 fps of sim time, MJPG)");
   cmd->add_flag("--any-end-ok", o->any_end_ok,
                 "Exit 0 whenever the race ran to an end, finished or not (a demo reports the outcome; "
                 "a test wants the finish)");

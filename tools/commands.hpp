@@ -25,11 +25,14 @@ void register_race(CLI::App& app);       // cmd_race.cpp: one lockstep simulated
 void register_flightsim(CLI::App& app);  // cmd_flightsim.cpp: simulated PX4 drone + world + event camera over DDS
 void register_plan(CLI::App& app);       // cmd_plan.cpp: race planner participant (detections -> target gate)
 void register_control(CLI::App& app);    // cmd_control.cpp: controller participant (target -> PX4 offboard)
+void register_monitor(CLI::App& app);    // cmd_monitor.cpp: the race at a glance, one line per second (ground)
 void register_bench(CLI::App& app);      // cmd_bench.cpp: `evrace bench transport` (decode and file figures: benchmarks/)
 
 // `evrace bench detector` (cmd_bench_detector.cpp), added to the bench subcommand by register_bench.
 void register_bench_detector(CLI::App& bench);
 // `evrace bench race` (cmd_bench_race.cpp): lockstep races on random tracks, detector vs oracle.
 void register_bench_race(CLI::App& bench);
+// `evrace bench spin` (cmd_bench_spin.cpp): the paper's spin test (Table III) in the simulator.
+void register_bench_spin(CLI::App& bench);
 
 }  // namespace evrace::tools

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   evrace::tools::register_flightsim(app);
   evrace::tools::register_plan(app);
   evrace::tools::register_control(app);
+  evrace::tools::register_monitor(app);
   evrace::tools::register_bench(app);
   try {
     app.parse(argc, argv);

@@ -14,9 +14,9 @@ evrace_warnings(evrace_flightsim)
 # evrace_flightsim_node: the same classes as a real-time Fast DDS participant (FlightsimNode,
 # `evrace flightsim`): PX4's /fmu topics, the truth on /flightsim/*, the event camera on
 # /event_camera/events (the driver's packetizer and message layout); its parameters
-# (params/flightsim.yaml, core::ParamTable).
-add_library(evrace_flightsim_node STATIC src/flightsim_params.cpp src/flightsim_node.cpp)
+# (params/flightsim.yaml, core::ParamTable); the race video (race_video.hpp, evrace_viz).
+add_library(evrace_flightsim_node STATIC src/flightsim_params.cpp src/flightsim_node.cpp src/race_video.cpp)
 target_include_directories(evrace_flightsim_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(evrace_flightsim_node PUBLIC evrace_flightsim evrace_core evrace_msgs
-  evrace_driver fmt::fmt Threads::Threads)
+  evrace_driver evrace_viz fmt::fmt Threads::Threads)
 evrace_warnings(evrace_flightsim_node)

@@ -261,22 +261,41 @@ TEST(FlightsimNode, GivenNoHeartbeat_WhenOffboardIsAsked_ThenDenied_AndUnknownCo
   FakeController ctl;
   node->start();
   ASSERT_TRUE(ctl.wait_matched());
-  ctl.offboard();
-  ctl.command(31000);  // not a command PX4 knows here
-  ASSERT_TRUE(eventually([&] { return ctl.acks().size() >= 2; }, 5s));
-  const auto acks = ctl.acks();
-  EXPECT_EQ(acks[0].command(), px4::kCmdDoSetMode);
-  EXPECT_EQ(acks[0].result(), px4::kResultDenied);
-  EXPECT_EQ(acks[1].command(), 31000u);
-  EXPECT_EQ(acks[1].result(), px4::kResultUnsupported);
+  // The acks are best effort (as PX4's): one sent before the node's writer has discovered our
+  // reader is lost, so the commands are repeated (every 250 ms) until both are answered.
+  auto answered = [&](uint32_t command) {
+    for (const auto& a : ctl.acks()) {
+      if (a.command() == command) return true;
+    }
+    return false;
+  };
+  auto next_send = std::chrono::steady_clock::now();
+  ASSERT_TRUE(eventually(
+      [&] {
+        if (std::chrono::steady_clock::now() >= next_send) {
+          if (!answered(px4::kCmdDoSetMode)) ctl.offboard();
+          if (!answered(31000)) ctl.command(31000);  // not a command PX4 knows here
+          next_send += 250ms;
+        }
+        return answered(px4::kCmdDoSetMode) && answered(31000);
+      },
+      5s));
+  for (const auto& a : ctl.acks()) {
+    if (a.command() == px4::kCmdDoSetMode) {
+      EXPECT_EQ(a.result(), px4::kResultDenied);
+    }
+    if (a.command() == 31000u) {
+      EXPECT_EQ(a.result(), px4::kResultUnsupported);
+    }
+  }
   // vehicle_status keeps coming (10 Hz) and never says offboard or armed.
   const size_t seen = ctl.status_count();
   ASSERT_TRUE(eventually([&] { return ctl.status_count() >= seen + 2; }, 3s));
   EXPECT_NE(ctl.last_status()->nav_state(), px4::kNavStateOffboard);
   EXPECT_EQ(ctl.last_status()->arming_state(), px4::kArmingStateDisarmed);
   const FlightsimCounters c = node->counters();
-  EXPECT_EQ(c.px4.commands, 2u);
-  EXPECT_EQ(c.px4.denied_commands, 2u);
+  EXPECT_GE(c.px4.commands, 2u);
+  EXPECT_EQ(c.px4.denied_commands, c.px4.commands);  // every one of them refused
   EXPECT_EQ(c.listener_errors, 0u);
   const auto race = ctl.race_status();
   ASSERT_FALSE(race.empty());

@@ -44,6 +44,10 @@ ControllerNode::ControllerNode(const ControllerNodeParams& params, core::Partici
       *participant_, t::kFmuVehicleCommand, core::profiles::default_writer);
   cmd_vel_pub_ = std::make_unique<core::Publisher<geometry_msgs::msg::TwistStampedPubSubType>>(
       *participant_, t::kCmdVel, core::profiles::default_writer);
+  diagnostics_ = std::make_unique<core::DiagnosticsPublisher>(*participant_, "evrace_controller");
+  core::HealthThresholds thresholds;
+  thresholds.latency_p99_ms_warn = 20;
+  diagnostics_->add("event_to_setpoint", diag_latency_, thresholds);
 }
 
 ControllerNode::~ControllerNode() { stop(); }
@@ -52,6 +56,7 @@ void ControllerNode::start() {
   if (thread_.joinable() || stop_) return;
   namespace t = core::topics;
   start_ns_ = core::monotonic_ns();
+  diagnostics_->start();
   // Every callback catches: nothing may reach the middleware's threads.
   auto guarded = [this](const char* what, auto&& fn) {
     try {
@@ -123,6 +128,7 @@ void ControllerNode::stop() {
   }
   wake_.notify_all();
   if (thread_.joinable()) thread_.join();
+  if (diagnostics_) diagnostics_->stop();
   target_sub_.reset();
   race_status_sub_.reset();
   ack_sub_.reset();
@@ -173,6 +179,7 @@ void ControllerNode::run() {
       const int64_t latency = published_ns - *out.target_stamp_ns;
       latency_.record(latency, 1);
       total_latency_.record(latency, 1);
+      diag_latency_.record(latency, 1);
     }
     if (scheduled) {
       next += period;

@@ -22,6 +22,7 @@
 #include "evrace/events/codec.hpp"
 #include "evrace/flightsim/flight_camera.hpp"
 #include "evrace/flightsim/multicopter.hpp"
+#include "evrace/flightsim/race_video.hpp"
 #include "evrace/msgs/checked_pubsub_type.hpp"
 #include "evrace_msgs/msg/RaceStatusPubSubTypes.h"
 #include "evrace_msgs/msg/TargetGatePubSubTypes.h"
@@ -52,6 +53,7 @@ using OffboardSub = core::Subscriber<msgs::CheckedPubSubType<px4_msgs::msg::Offb
 using SetpointSub = core::Subscriber<msgs::CheckedPubSubType<px4_msgs::msg::TrajectorySetpointPubSubType>>;
 using CommandSub = core::Subscriber<msgs::CheckedPubSubType<px4_msgs::msg::VehicleCommandPubSubType>>;
 using TargetSub = core::Subscriber<msgs::CheckedPubSubType<evrace_msgs::msg::TargetGatePubSubType>>;
+using DetectionsSub = core::Subscriber<msgs::CheckedPubSubType<vision_msgs::msg::Detection2DArrayPubSubType>>;
 using VehicleOdometryPub = core::Publisher<px4_msgs::msg::VehicleOdometryPubSubType>;
 using VehicleStatusPub = core::Publisher<px4_msgs::msg::VehicleStatusPubSubType>;
 using AckPub = core::Publisher<px4_msgs::msg::VehicleCommandAckPubSubType>;
@@ -278,7 +280,9 @@ struct FlightsimNode::Impl {
   std::unique_ptr<OffboardSub> offboard_sub;
   std::unique_ptr<SetpointSub> setpoint_sub;
   std::unique_ptr<CommandSub> command_sub;
-  std::unique_ptr<TargetSub> target_sub;  // the planner's state, for the picture
+  std::unique_ptr<TargetSub> target_sub;  // the planner's state, for the picture and the video
+  std::unique_ptr<DetectionsSub> detections_sub;  // the detector's boxes, for the video only
+  std::unique_ptr<RaceVideo> video;
   std::atomic<uint8_t> target_state{0};
 };
 
@@ -315,6 +319,7 @@ void FlightsimNode::Impl::run_camera() {
   truth.clear();
   camera.run_until(camera_ns, events, truth);
   counters.events += events.size();
+  if (video) video->add(events, truth, camera_ns);
   if (!truth.empty()) {  // keep the newest tick's boxes (ticks without a visible gate add none)
     latest_truth_us = truth.back().t_us;
     latest_truth.clear();
@@ -577,9 +582,41 @@ FlightsimNode::FlightsimNode(const FlightsimParams& params, FlightsimNodeOptions
   m.command_sub = std::make_unique<CommandSub>(
       p, t::kFmuVehicleCommand, [&m](px4_msgs::msg::VehicleCommand& msg) { m.on_command(msg); },
       core::profiles::sensor_reader, lookup);
+  if (!options.video.empty()) m.video = std::make_unique<RaceVideo>(options.video, m.camera.resolution());
   m.target_sub = std::make_unique<TargetSub>(
-      p, t::kTarget, [&m](evrace_msgs::msg::TargetGate& msg) { m.target_state.store(msg.state()); },
+      p, t::kTarget,
+      [&m](evrace_msgs::msg::TargetGate& msg) {
+        m.target_state.store(msg.state());
+        if (!m.video) return;
+        namespace C = evrace_msgs::msg::TargetGate_Constants;
+        const bool held = msg.state() == C::STATE_HOLDING;
+        if (msg.state() == C::STATE_TRACKING || held) {
+          const auto& b = msg.bbox();
+          m.video->set_target(VideoBox{static_cast<float>(b.center().position().x() - 0.5 * b.size_x()),
+                                       static_cast<float>(b.center().position().y() - 0.5 * b.size_y()),
+                                       static_cast<float>(b.size_x()), static_cast<float>(b.size_y())},
+                              held);
+        } else {
+          m.video->set_target(std::nullopt, false);
+        }
+      },
       core::profiles::default_reader, lookup);
+  if (m.video) {
+    m.detections_sub = std::make_unique<DetectionsSub>(
+        p, t::kDetections,
+        [&m](vision_msgs::msg::Detection2DArray& msg) {
+          std::vector<VideoBox> boxes;
+          for (const auto& d : msg.detections()) {
+            const auto& b = d.bbox();
+            boxes.push_back({static_cast<float>(b.center().position().x() - 0.5 * b.size_x()),
+                             static_cast<float>(b.center().position().y() - 0.5 * b.size_y()),
+                             static_cast<float>(b.size_x()), static_cast<float>(b.size_y()),
+                             d.results().empty() ? -1.0F : static_cast<float>(d.results()[0].hypothesis().score())});
+          }
+          m.video->set_detections(std::move(boxes));
+        },
+        core::profiles::default_reader, lookup);
+  }
   m.snapshot(FlightsimEnd::Running);
 }
 
@@ -689,6 +726,15 @@ void FlightsimNode::run() {
     }
   }
   m.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_steady).count();
+  if (m.video) {
+    try {
+      m.video->close();
+      m.counters.video_frames = m.video->frames();
+      m.counters.video_dropped = m.video->dropped_frames();
+    } catch (const std::exception& e) {
+      logger().error("video {}: {}", m.video->path().string(), e.what());
+    }
+  }
   m.snapshot(m.end);
   {
     std::lock_guard lock(finished_mutex_);

@@ -39,6 +39,8 @@ PlannerNode::PlannerNode(const PlannerNodeParams& params, core::ParticipantOptio
   status_pub_ = std::make_unique<core::Publisher<StatusPubSub>>(
       *participant_, core::topics::kPlannerStatus, core::profiles::default_writer);
   input_topic_ = participant_->names().resolve(std::string(core::topics::kDetections));
+  diagnostics_ = std::make_unique<core::DiagnosticsPublisher>(*participant_, "evrace_planner");
+  diagnostics_->add("event_to_target", diag_latency_);
 }
 
 PlannerNode::~PlannerNode() { stop(); }
@@ -57,6 +59,7 @@ void PlannerNode::start() {
       },
       core::profiles::default_reader);
   timer_ = std::thread([this] { run_status_timer(); });
+  diagnostics_->start();
 }
 
 void PlannerNode::stop() {
@@ -67,6 +70,7 @@ void PlannerNode::stop() {
   timer_cv_.notify_all();
   subscriber_.reset();
   if (timer_.joinable()) timer_.join();
+  if (diagnostics_) diagnostics_->stop();
 }
 
 // Messages are made under mutex_ and published after it is released: no DDS call under our lock
@@ -97,6 +101,7 @@ void PlannerNode::on_detections(const vision_msgs::msg::Detection2DArray& msg) {
     ++counters_.targets_published;
     latency_.record(latency, has_target ? 1 : 0);
     total_latency_.record(latency, has_target ? 1 : 0);
+    diag_latency_.record(latency, has_target ? 1 : 0);
   }
   if (status && status_sent) ++counters_.status_published;
   counters_.publish_failures += (sent ? 0 : 1) + (status_sent ? 0 : 1);

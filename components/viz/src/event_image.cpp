@@ -160,6 +160,9 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, double fps, uint32_t
                                      cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
                                      cv::Size(static_cast<int>(width), static_cast<int>(height)));
   if (!ok) throw std::runtime_error(fmt::format("{}: cannot open MJPG video for writing", path.string()));
+  // JPEG quality 75 (OpenCV's default is 95): event frames are sparse dots on white, which JPEG
+  // codes expensively; 75 keeps them legible at about half the size.
+  impl_->writer.set(cv::VIDEOWRITER_PROP_QUALITY, 75);
 }
 
 VideoWriter::~VideoWriter() { close(); }

@@ -12,7 +12,8 @@
 // link starts (arming) once PX4's vehicle_status has been seen. A detections publisher that
 // disappears (the planner's writer unmatched) counts as the detector's liveliness lost: hover.
 // Latency per target: TargetGate stamp (the window's last event, system clock) -> setpoint
-// published, and the stage before it (stamp -> target received).
+// published, and the stage before it (stamp -> target received); the first is also published on
+// /diagnostics as "controller: event_to_setpoint" (WARN when p99 > 20 ms, the target).
 
 #include <atomic>
 #include <condition_variable>
@@ -25,6 +26,7 @@
 #include "evrace/controller/control_law.hpp"
 #include "evrace/controller/controller_params.hpp"
 #include "evrace/controller/offboard_link.hpp"
+#include "evrace/core/diagnostics.hpp"
 #include "evrace/core/participant.hpp"
 #include "evrace/core/publisher.hpp"
 #include "evrace/core/stats.hpp"
@@ -130,6 +132,8 @@ class ControllerNode {
   core::RateLatencyStats latency_;
   core::RateLatencyStats total_latency_;
   core::RateLatencyStats input_latency_;
+  core::RateLatencyStats diag_latency_;  // /diagnostics "controller: event_to_setpoint"
+  std::unique_ptr<core::DiagnosticsPublisher> diagnostics_;
   std::thread thread_;
 };
 

@@ -33,6 +33,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -53,6 +54,9 @@ namespace evrace::flightsim {
 struct FlightsimNodeOptions {
   core::ParticipantOptions participant = default_participant();
   core::QosLookup lookup = core::QosLookup::topic_then_fallback;
+  // Non-empty: an MJPG .avi of the event frames with the detector's boxes (/detector/detections),
+  // the planner's target (/planner/target) and the truth (race_video.hpp), 15 fps of sim time.
+  std::filesystem::path video;
 
   static core::ParticipantOptions default_participant() {
     core::ParticipantOptions p;
@@ -88,6 +92,8 @@ struct FlightsimCounters {
   uint64_t acks = 0;
   uint64_t race_status = 0;
   uint64_t truth = 0;  // /flightsim/gate_truth messages
+  uint64_t video_frames = 0;
+  uint64_t video_dropped = 0;  // the encoder fell behind
   uint64_t publish_failures = 0;
   uint64_t samples_before_start = 0;  // /fmu/in samples received before start(): ignored
   uint64_t listener_errors = 0;       // exceptions caught on a listener thread

@@ -14,6 +14,7 @@
 #include <optional>
 #include <thread>
 
+#include "evrace/core/diagnostics.hpp"
 #include "evrace/core/participant.hpp"
 #include "evrace/core/publisher.hpp"
 #include "evrace/core/stats.hpp"
@@ -85,6 +86,8 @@ class PlannerNode {
   evrace_msgs::msg::TargetGate target_msg_;
   core::RateLatencyStats latency_;
   core::RateLatencyStats total_latency_;
+  core::RateLatencyStats diag_latency_;  // /diagnostics "planner: event_to_target"
+  std::unique_ptr<core::DiagnosticsPublisher> diagnostics_;
 
   std::mutex timer_mutex_;
   std::condition_variable timer_cv_;
