@@ -53,6 +53,10 @@ std::vector<TimedDetector::Result> TimedDetector::advance(int64_t now_ns) {
   std::vector<Result> done;
   for (;;) {
     if (running_ && running_->delivered_ns <= now_ns) {
+      // Run at delivery: the oracle then has the camera's label ticks past the window's middle
+      // (a network's result does not depend on when it is computed, only on the window order).
+      running_->boxes = source_.detect(*running_job_);
+      running_job_.reset();
       done.push_back(std::move(*running_));
       running_.reset();
     }
@@ -63,9 +67,9 @@ std::vector<TimedDetector::Result> TimedDetector::advance(int64_t now_ns) {
     Result r;
     r.window_last_ns = waiting_->last_t_ns;
     r.delivered_ns = start + latency_ns_;
-    r.boxes = source_.detect(*waiting_);
     busy_until_ns_ = r.delivered_ns;
     running_ = std::move(r);
+    running_job_ = std::move(waiting_);
     waiting_.reset();
     ++run_;
   }

@@ -82,6 +82,7 @@ class TimedDetector {
   int64_t busy_until_ns_ = INT64_MIN;
   std::optional<detector::WindowJob> waiting_;
   std::optional<Result> running_;
+  std::optional<detector::WindowJob> running_job_;  // detected when running_ is delivered
   uint64_t run_ = 0, skipped_ = 0;
 };
 
