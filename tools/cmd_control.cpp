@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "node_cli.hpp"
 #include "evrace/controller/controller_node.hpp"
 #include "evrace/controller/controller_params.hpp"
 #include "evrace/core/clock.hpp"
@@ -25,9 +26,7 @@ struct ControlOptions {
   std::string params_file;
   std::vector<std::string> overrides;
   double speed = 0;
-  std::string ns = "/";
-  std::vector<std::string> remaps;
-  std::string qos_file;
+  NodeCli node;
   double duration_s = 0;
   bool quiet = false;
 };
@@ -42,11 +41,8 @@ void run_control(const ControlOptions& o) {
   const controller::ControllerNodeParams params = controller::load_controller_node_params(params_file, overrides);
 
   core::ShutdownSignal shutdown;
-  core::ParticipantOptions participant = controller::ControllerNode::default_participant();
-  participant.ns = o.ns;
-  participant.remaps = o.remaps;
-  participant.profiles_file = o.qos_file;
-  controller::ControllerNode node(params, participant);
+  controller::ControllerNode node(params,
+                                 participant_options(controller::ControllerNode::default_participant(), o.node));
   fmt::print("evrace control: v_long {} m/s, k_lat {}, k_ver {}, k_yaw {}, {} Hz; take-off to {} m\n",
              params.law.v_long, params.law.k_lat, params.law.k_ver, params.law.k_yaw, params.rate_hz,
              params.offboard.takeoff_height_m);
@@ -105,9 +101,7 @@ void register_control(CLI::App& app) {
   cmd->add_option("-p,--param", o->overrides, "Override a parameter: key:=value (repeatable)");
   cmd->add_option("--speed", o->speed, "Forward speed v_long [m/s] (the params file's otherwise)")
       ->check(CLI::Range(0.0, 10.0));
-  cmd->add_option("--ns", o->ns, "ROS namespace of the node");
-  cmd->add_option("--remap", o->remaps, "ROS remapping from:=to (repeatable)");
-  cmd->add_option("--qos-file", o->qos_file, "Fast DDS XML profiles (default params/qos/evrace_qos.xml)");
+  add_node_cli(*cmd, o->node);
   cmd->add_option("--duration-s", o->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", o->quiet, "No per-second status lines");

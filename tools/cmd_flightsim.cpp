@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "node_cli.hpp"
 #include "evrace/core/clock.hpp"
 #include "evrace/core/px4_interface.hpp"
 #include "evrace/core/shutdown.hpp"
@@ -40,9 +41,7 @@ struct FlightsimOptions {
   std::optional<int> laps;
   std::optional<double> light;
   std::string out = "race_out";
-  std::string ns = "/";
-  std::vector<std::string> remaps;
-  std::string qos_file;
+  NodeCli node;
   bool quiet = false;
   bool any_end_ok = false;
   bool video = false;
@@ -166,9 +165,7 @@ void run_flightsim(const FlightsimOptions& o) {
   const flightsim::FlightsimParams params = flightsim::load_flightsim_params(params_file, to_overrides(o));
 
   flightsim::FlightsimNodeOptions options;
-  options.participant.ns = o.ns;
-  options.participant.remaps = o.remaps;
-  options.participant.profiles_file = o.qos_file;
+  options.participant = participant_options(options.participant, o.node);
   if (o.video && !o.out.empty()) {
     fs::create_directories(o.out);
     options.video = fs::path(o.out) / "race.avi";
@@ -273,9 +270,7 @@ void register_flightsim(CLI::App& app) {
   cmd->add_option("-o,--out", o->out,
                   "Output folder for trajectory.png and flightsim.json (\"\" = write nothing)")
       ->capture_default_str();
-  cmd->add_option("--ns", o->ns, "ROS namespace of the node");
-  cmd->add_option("--remap", o->remaps, "ROS remapping from:=to (repeatable)");
-  cmd->add_option("--qos-file", o->qos_file, "Fast DDS XML profiles (default params/qos/evrace_qos.xml)");
+  add_node_cli(*cmd, o->node);
   cmd->add_flag("--quiet", o->quiet, "No per-second status lines");
   cmd->add_flag("--video", o->video,
                 "Also write OUT/race.avi: the event frames with the detector's boxes, the planner's "

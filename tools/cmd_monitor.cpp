@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "node_cli.hpp"
 #include "diagnostic_msgs/msg/DiagnosticArrayPubSubTypes.h"
 #include "evrace/core/clock.hpp"
 #include "evrace/core/interfaces.hpp"
@@ -36,9 +37,7 @@ template <class T>
 using Checked = msgs::CheckedPubSubType<T>;
 
 struct MonitorOptions {
-  std::string ns = "/";
-  std::vector<std::string> remaps;
-  std::string qos_file;
+  NodeCli node;
   double duration_s = 0;
   bool exit_at_end = false;
 };
@@ -98,10 +97,7 @@ void run_monitor(const MonitorOptions& o) {
   core::ShutdownSignal shutdown;
   core::ParticipantOptions po;
   po.node_name = "monitor";
-  po.ns = o.ns;
-  po.remaps = o.remaps;
-  po.profiles_file = o.qos_file;
-  core::Participant participant(po);
+  core::Participant participant(participant_options(po, o.node));
   Seen seen;
   namespace t = core::topics;
   core::Subscriber<Checked<evrace_msgs::msg::RaceStatusPubSubType>> race_sub(
@@ -186,9 +182,7 @@ void register_monitor(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "monitor", "The race at a glance (ground station): one line per second of referee state, gate "
                  "k/N, speed, detections/s, the planner's target and event->setpoint latency");
-  cmd->add_option("--ns", o->ns, "ROS namespace of the node");
-  cmd->add_option("--remap", o->remaps, "ROS remapping from:=to (repeatable)");
-  cmd->add_option("--qos-file", o->qos_file, "Fast DDS XML profiles (default params/qos/evrace_qos.xml)");
+  add_node_cli(*cmd, o->node);
   cmd->add_option("--duration-s", o->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--exit-at-end", o->exit_at_end, "Stop once the referee reports the race finished or aborted");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "node_cli.hpp"
 #include "evrace/core/clock.hpp"
 #include "evrace/core/shutdown.hpp"
 #include "evrace/planner/planner_node.hpp"
@@ -25,9 +26,7 @@ struct PlanOptions {
   std::vector<std::string> overrides;
   int gates = 0;
   int laps = 0;
-  std::string ns = "/";
-  std::vector<std::string> remaps;
-  std::string qos_file;
+  NodeCli node;
   double duration_s = 0;
   bool quiet = false;
 };
@@ -41,11 +40,7 @@ void run_plan(const PlanOptions& o) {
   const planner::PlannerNodeParams params = planner::load_planner_params(params_file, overrides);
 
   core::ShutdownSignal shutdown;
-  core::ParticipantOptions participant = planner::PlannerNode::default_participant();
-  participant.ns = o.ns;
-  participant.remaps = o.remaps;
-  participant.profiles_file = o.qos_file;
-  planner::PlannerNode node(params, participant);
+  planner::PlannerNode node(params, participant_options(planner::PlannerNode::default_participant(), o.node));
   fmt::print("evrace plan: {} gates x {} laps, confirm {} windows, hold {} s\n",
              params.planner.gate_count, params.planner.laps, params.planner.confirm_windows,
              params.planner.hold_s);
@@ -105,9 +100,7 @@ void register_plan(CLI::App& app) {
   cmd->add_option("--gates", o->gates, "Gates in a lap (the params file's gate_count otherwise)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--laps", o->laps, "Laps (the params file's laps otherwise)")->check(CLI::Range(1, 1000));
-  cmd->add_option("--ns", o->ns, "ROS namespace of the node");
-  cmd->add_option("--remap", o->remaps, "ROS remapping from:=to (repeatable)");
-  cmd->add_option("--qos-file", o->qos_file, "Fast DDS XML profiles (default params/qos/evrace_qos.xml)");
+  add_node_cli(*cmd, o->node);
   cmd->add_option("--duration-s", o->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", o->quiet, "No per-second status lines");

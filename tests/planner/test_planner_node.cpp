@@ -22,25 +22,13 @@ namespace TG = evrace_msgs::msg::TargetGate_Constants;
 namespace RS = evrace_msgs::msg::RaceStatus_Constants;
 
 vision_msgs::msg::Detection2DArray detections(int64_t stamp_ns, const std::vector<GateBox>& boxes) {
-  vision_msgs::msg::Detection2DArray msg;
-  msg.header().stamp(core::to_time_msg(stamp_ns));
-  msg.header().frame_id("event_camera");
-  for (const GateBox& b : boxes) {
-    vision_msgs::msg::Detection2D d;
-    d.bbox().center().position().x(b.cx);
-    d.bbox().center().position().y(b.cy);
-    d.bbox().size_x(b.w);
-    d.bbox().size_y(b.h);
-    vision_msgs::msg::ObjectHypothesisWithPose h;
-    h.hypothesis().class_id("gate");
-    h.hypothesis().score(b.score);
-    d.results().push_back(h);
-    msg.detections().push_back(d);
-  }
-  return msg;
+  return detection_array(stamp_ns, "event_camera", boxes);
 }
 
 TEST(TargetMessage, GivenADetectionArray_WhenRead_ThenCentresSizesAndScoresAreTheBoxes) {
+  const auto msg = detections(5, {{100, 80, 40, 30, 0.75}});
+  EXPECT_EQ(msg.detections()[0].results()[0].hypothesis().class_id(), "gate");  // the detector's layout
+  EXPECT_DOUBLE_EQ(msg.detections()[0].bbox().center().position().x(), 100);
   const auto boxes = gate_boxes(detections(5, {{100, 80, 40, 30, 0.75}, {20, 30, 10, 12, 0.5}}));
   ASSERT_EQ(boxes.size(), 2u);
   EXPECT_DOUBLE_EQ(boxes[0].cx, 100);

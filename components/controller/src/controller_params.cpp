@@ -1,9 +1,5 @@
 #include "evrace/controller/controller_params.hpp"
 
-#include <fmt/core.h>
-
-#include <stdexcept>
-
 #include "evrace/core/param_table.hpp"
 #include "evrace/core/params.hpp"
 
@@ -65,21 +61,12 @@ const core::ParamTable<ControllerNodeParams>& controller_param_table() {
 }
 
 ControllerNodeParams load_controller_node_params(core::ParamFile& f) {
-  ControllerNodeParams p = controller_param_table().load(f);
-  f.finish();
-  try {
-    validate(p.law);
-  } catch (const std::invalid_argument& e) {
-    throw core::ParamError(fmt::format("{}: {}", f.source(), e.what()));
-  }
-  return p;
+  return controller_param_table().load_checked(f, [](const ControllerNodeParams& p) { validate(p.law); });
 }
 
 ControllerNodeParams load_controller_node_params(const std::string& path,
                                                  const std::vector<std::string>& overrides) {
-  core::ParamFile f =
-      path.empty() ? core::ParamFile::empty("controller") : core::ParamFile::load(path, "controller");
-  f.apply_overrides(overrides);
+  core::ParamFile f = core::ParamFile::open(path, "controller", overrides);
   return load_controller_node_params(f);
 }
 

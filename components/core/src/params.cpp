@@ -184,6 +184,13 @@ ParamFile ParamFile::load(const std::string& path, std::string_view node_name) {
   return from_string(text.str(), node_name, path);
 }
 
+ParamFile ParamFile::open(const std::string& path, std::string_view node_name,
+                          const std::vector<std::string>& overrides) {
+  ParamFile f = path.empty() ? empty(node_name) : load(path, node_name);
+  f.apply_overrides(overrides);
+  return f;
+}
+
 ParamFile ParamFile::empty(std::string_view node_name) {
   auto impl = std::make_unique<Impl>();
   impl->source = "(no parameter file)";

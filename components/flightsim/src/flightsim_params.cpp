@@ -110,9 +110,7 @@ FlightsimParams load_flightsim_params(core::ParamFile& f) {
 
 FlightsimParams load_flightsim_params(const std::string& path,
                                       const std::vector<std::string>& overrides) {
-  core::ParamFile f =
-      path.empty() ? core::ParamFile::empty(kNodeName) : core::ParamFile::load(path, kNodeName);
-  f.apply_overrides(overrides);
+  core::ParamFile f = core::ParamFile::open(path, kNodeName, overrides);
   return load_flightsim_params(f);
 }
 

@@ -1,9 +1,5 @@
 #include "evrace/planner/planner_params.hpp"
 
-#include <fmt/core.h>
-
-#include <stdexcept>
-
 #include "evrace/core/param_table.hpp"
 #include "evrace/core/params.hpp"
 
@@ -56,20 +52,11 @@ const core::ParamTable<PlannerNodeParams>& planner_param_table() {
 }
 
 PlannerNodeParams load_planner_params(core::ParamFile& f) {
-  PlannerNodeParams p = planner_param_table().load(f);
-  f.finish();
-  try {
-    validate(p.planner);
-  } catch (const std::invalid_argument& e) {
-    throw core::ParamError(fmt::format("{}: {}", f.source(), e.what()));
-  }
-  return p;
+  return planner_param_table().load_checked(f, [](const PlannerNodeParams& p) { validate(p.planner); });
 }
 
 PlannerNodeParams load_planner_params(const std::string& path, const std::vector<std::string>& overrides) {
-  core::ParamFile f =
-      path.empty() ? core::ParamFile::empty("planner") : core::ParamFile::load(path, "planner");
-  f.apply_overrides(overrides);
+  core::ParamFile f = core::ParamFile::open(path, "planner", overrides);
   return load_planner_params(f);
 }
 

@@ -34,6 +34,27 @@ std::vector<GateBox> gate_boxes(const vision_msgs::msg::Detection2DArray& msg) {
   return out;
 }
 
+vision_msgs::msg::Detection2DArray detection_array(int64_t stamp_ns, const std::string& frame_id,
+                                                   std::span<const GateBox> boxes) {
+  vision_msgs::msg::Detection2DArray msg;
+  msg.header().stamp(core::to_time_msg(stamp_ns));
+  msg.header().frame_id(frame_id);
+  for (const GateBox& b : boxes) {
+    vision_msgs::msg::Detection2D d;
+    d.header(msg.header());
+    d.bbox().center().position().x(b.cx);
+    d.bbox().center().position().y(b.cy);
+    d.bbox().size_x(b.w);
+    d.bbox().size_y(b.h);
+    vision_msgs::msg::ObjectHypothesisWithPose h;
+    h.hypothesis().class_id("gate");
+    h.hypothesis().score(b.score);
+    d.results().push_back(h);
+    msg.detections().push_back(d);
+  }
+  return msg;
+}
+
 void fill_target_gate(const TargetDecision& d, const PlannerParams& params,
                       const std_msgs::msg::Header& header, evrace_msgs::msg::TargetGate& out) {
   out.header(header);

@@ -13,6 +13,7 @@
 #include "evrace/core/interfaces.hpp"
 #include "evrace/core/px4_messages.hpp"
 #include "evrace/core/time_msg.hpp"
+#include "evrace/planner/target_message.hpp"
 #include "evrace/recorder/rosbag_writer.hpp"
 #include "px4_msgs/msg/OffboardControlModePubSubTypes.h"
 #include "px4_msgs/msg/TrajectorySetpointPubSubTypes.h"
@@ -49,35 +50,6 @@ bool deserialize(const std::vector<uint8_t>& bytes, T& out) {
   } catch (const std::exception&) {
     return false;
   }
-}
-
-vision_msgs::msg::Detection2DArray detection_array(int64_t window_ns, std::span<const planner::GateBox> boxes) {
-  vision_msgs::msg::Detection2DArray msg;
-  msg.header().stamp(core::to_time_msg(window_ns));
-  msg.header().frame_id("event_camera");
-  for (const planner::GateBox& b : boxes) {
-    vision_msgs::msg::Detection2D d;
-    d.header(msg.header());
-    d.bbox().center().position().x(b.cx);
-    d.bbox().center().position().y(b.cy);
-    d.bbox().size_x(b.w);
-    d.bbox().size_y(b.h);
-    vision_msgs::msg::ObjectHypothesisWithPose h;
-    h.hypothesis().class_id("gate");
-    h.hypothesis().score(b.score);
-    d.results().push_back(h);
-    msg.detections().push_back(d);
-  }
-  return msg;
-}
-
-std::vector<planner::GateBox> gate_boxes(const vision_msgs::msg::Detection2DArray& msg) {
-  std::vector<planner::GateBox> out;
-  for (const auto& d : msg.detections()) {
-    out.push_back({d.bbox().center().position().x(), d.bbox().center().position().y(), d.bbox().size_x(),
-                   d.bbox().size_y(), d.results().empty() ? 0.0 : d.results()[0].hypothesis().score()});
-  }
-  return out;
 }
 
 std::string qos(bag::Reliability reliability) {
@@ -118,7 +90,7 @@ uint64_t BagCapture::messages() const { return writer_->messages(); }
 void BagCapture::on_detections(int64_t t_ns, int64_t window_ns, std::span<const planner::GateBox> boxes) {
   const auto t = static_cast<uint64_t>(t_ns);
   writer_->write(detections_, t, t,
-                 serialize<vision_msgs::msg::Detection2DArrayPubSubType>(detection_array(window_ns, boxes)));
+                 serialize<vision_msgs::msg::Detection2DArrayPubSubType>(planner::detection_array(window_ns, "event_camera", boxes)));
 }
 
 void BagCapture::on_tick(int64_t t_ns, const px4::VehicleOdometry& odometry, const px4::VehicleStatus& status,
@@ -178,7 +150,7 @@ ReplayResult replay_capture(const std::filesystem::path& bag_path, const StackCo
       if (!deserialize<vision_msgs::msg::Detection2DArrayPubSubType>(m.data, msg)) {
         throw std::runtime_error(where() + ": does not decode as vision_msgs/msg/Detection2DArray");
       }
-      const std::vector<planner::GateBox> boxes = gate_boxes(msg);
+      const std::vector<planner::GateBox> boxes = planner::gate_boxes(msg);
       stack.on_detections(t, core::from_time_msg(msg.header().stamp()), boxes);
       ++result.detections;
     } else if (topic == topics::kFmuVehicleOdometry) {

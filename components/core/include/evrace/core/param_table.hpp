@@ -173,6 +173,19 @@ class ParamTable {
     read(file, config, present);
     return config;
   }
+  // A node's whole loader: every key, finish() (unknown keys are errors), then `check` (the
+  // cross-key rules); a std::invalid_argument from it becomes a ParamError naming the source.
+  template <typename Check>
+  Config load_checked(ParamFile& file, Check check) const {
+    Config config = load(file);
+    file.finish();
+    try {
+      check(config);
+    } catch (const std::invalid_argument& e) {
+      throw ParamError(file.source() + ": " + e.what());
+    }
+    return config;
+  }
 
   // The entries with the defaults of a default-constructed Config.
   std::vector<ParamDoc> docs() const {

@@ -47,6 +47,9 @@ class ParamFile {
                                std::string_view source_name = "<string>");
   // No file: only overrides (or nothing) and the struct defaults.
   static ParamFile empty(std::string_view node_name);
+  // The node's file at `path` ("" = defaults only) with "key:=value" overrides applied.
+  static ParamFile open(const std::string& path, std::string_view node_name,
+                        const std::vector<std::string>& overrides);
 
   // Applies "key:=value" overrides (ROS `-p` syntax); value is parsed as YAML ("[1, 2]", "'txt'").
   void apply_overrides(const std::vector<std::string>& overrides);

@@ -6,6 +6,8 @@
 //   evrace_msgs/RaceStatus (the stack's belief: gates the planner counted as passed).
 
 #include <cstdint>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "evrace/planner/race_planner.hpp"
@@ -16,6 +18,9 @@
 namespace evrace::planner {
 
 std::vector<GateBox> gate_boxes(const vision_msgs::msg::Detection2DArray& msg);
+// The reverse, in the detector's layout (class "gate", the box's score): for captures and tests.
+vision_msgs::msg::Detection2DArray detection_array(int64_t stamp_ns, const std::string& frame_id,
+                                                   std::span<const GateBox> boxes);
 
 // header: the detections' header (stamp = the window's last event, frame_id the camera's).
 void fill_target_gate(const TargetDecision& decision, const PlannerParams& params,
