@@ -85,7 +85,9 @@ void RaceVideo::write_frame(const Frame& f) {
   for (const events::Box& b : f.truth) boxes.push_back({b.x, b.y, b.w, b.h, "", -1, {150, 150, 150}});
   for (const VideoBox& b : f.detections) boxes.push_back({b.x, b.y, b.w, b.h, "", b.score, {0, 160, 0}});
   if (f.target) {
-    boxes.push_back({f.target->x, f.target->y, f.target->w, f.target->h, f.target_held ? "held" : "target", -1,
+    // Orange; labelled only while held (a tracked target lies on its detection, whose score
+    // label would be overwritten).
+    boxes.push_back({f.target->x, f.target->y, f.target->w, f.target->h, f.target_held ? "held" : "", -1,
                      {0, 140, 255}});
   }
   viz::draw_boxes(image, boxes, static_cast<float>(options_.scale));

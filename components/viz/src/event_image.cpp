@@ -156,13 +156,17 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, double fps, uint32_t
     throw std::invalid_argument(fmt::format("{}: video needs fps > 0 and a size (got {} fps, {}x{})",
                                             path.string(), fps, width, height));
   }
-  const bool ok = impl_->writer.open(path.string(), cv::CAP_OPENCV_MJPEG,
-                                     cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
-                                     cv::Size(static_cast<int>(width), static_cast<int>(height)));
+  // FFmpeg's MJPEG encoder first (Debian's OpenCV links libavcodec). OpenCV's built-in one is the
+  // fallback: it cuts dense frames short (event frames of 20,000 dots at 480 x 360 decode with
+  // "premature end of data segment"), which FFmpeg's does not, at half the size.
+  const cv::Size size(static_cast<int>(width), static_cast<int>(height));
+  const int fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+  bool ok = impl_->writer.open(path.string(), cv::CAP_FFMPEG, fourcc, fps, size);
+  if (!ok) {
+    ok = impl_->writer.open(path.string(), cv::CAP_OPENCV_MJPEG, fourcc, fps, size);
+    if (ok) impl_->writer.set(cv::VIDEOWRITER_PROP_QUALITY, 50);  // smaller frames are cut less
+  }
   if (!ok) throw std::runtime_error(fmt::format("{}: cannot open MJPG video for writing", path.string()));
-  // JPEG quality 75 (OpenCV's default is 95): event frames are sparse dots on white, which JPEG
-  // codes expensively; 75 keeps them legible at about half the size.
-  impl_->writer.set(cv::VIDEOWRITER_PROP_QUALITY, 75);
 }
 
 VideoWriter::~VideoWriter() { close(); }

@@ -1,7 +1,7 @@
 #pragma once
 // The race as the event camera saw it: an MJPG .avi of the event frames (the last
 // `frame_events` events at each frame), with the detector's boxes (green, with scores), the
-// planner's target (orange: tracking, "held" while holding) and the camera's truth (grey).
+// planner's target (orange; labelled "held" while holding) and the camera's truth (grey).
 // Frames come at `fps` of sim time. Thread-safe: the DDS listeners hand over boxes, the flight
 // simulator's worker adds events; frames are drawn and encoded on a thread of their own (a
 // queue of max_queued frames; when the encoder falls behind, frames are dropped and counted, so

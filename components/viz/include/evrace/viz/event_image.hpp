@@ -69,8 +69,8 @@ std::vector<LabeledBox> labeled(std::span<const events::Box> boxes, Colour colou
 // Writes a PNG; throws std::runtime_error naming the path when it cannot be written.
 void write_png(const Image& image, const std::filesystem::path& path);
 
-// A short video of equal-size frames: Motion-JPEG in an .avi container (OpenCV's built-in
-// encoder, no codec libraries needed). Throws std::runtime_error naming the path when the file
+// A short video of equal-size frames: Motion-JPEG in an .avi container (FFmpeg's encoder through
+// OpenCV, else OpenCV's built-in one, which cuts dense frames short). Throws std::runtime_error naming the path when the file
 // cannot be opened, or when a frame has a different size.
 class VideoWriter {
  public:
