@@ -32,10 +32,7 @@ struct ControlOptions {
 };
 
 void run_control(const ControlOptions& o) {
-  std::string params_file = o.params_file;
-  if (params_file.empty() && std::filesystem::exists("params/controller.yaml")) {
-    params_file = "params/controller.yaml";
-  }
+  const std::string params_file = params_file_or_default(o.params_file, "controller");
   std::vector<std::string> overrides = o.overrides;
   if (o.speed > 0) overrides.push_back(fmt::format("v_long:={}", o.speed));
   const controller::ControllerNodeParams params = controller::load_controller_node_params(params_file, overrides);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "node_cli.hpp"
 #include "evrace/sim/dataset.hpp"
 #include "evrace/sim/sim_params.hpp"
 #include "evrace/viz/event_image.hpp"
@@ -164,8 +165,7 @@ void run_datagen(const DatagenOptions& o) {
   } else {
     d.recordings = o.recordings;
   }
-  std::string params_file = o.params_file;
-  if (params_file.empty() && fs::exists("params/sim.yaml")) params_file = "params/sim.yaml";
+  const std::string params_file = params_file_or_default(o.params_file, "sim");
   if (!params_file.empty()) {
     d.base = sim::load_sim_config(params_file, o.overrides);
     d.base_origin = params_file;

@@ -13,6 +13,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "node_cli.hpp"
 #include "evrace/core/clock.hpp"
 #include "evrace/core/shutdown.hpp"
 #include "evrace/detector/detector_config.hpp"
@@ -183,8 +184,7 @@ void run_live_detect(const DetectOptions& o, detector::DetectorConfig config) {
 
 void run_detect(const DetectOptions& o) {
   nn::tune_allocator_for_inference();
-  std::string params_file = o.params_file;
-  if (params_file.empty() && fs::exists("params/detector.yaml")) params_file = "params/detector.yaml";
+  const std::string params_file = params_file_or_default(o.params_file, "detector");
   const detector::DetectorConfig config = detector::load_detector_config(params_file, to_overrides(o));
   if (o.recording.empty()) {
     run_live_detect(o, config);

@@ -10,6 +10,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "node_cli.hpp"
 #include "evrace/core/clock.hpp"
 #include "evrace/core/params.hpp"
 #include "evrace/core/shutdown.hpp"
@@ -74,10 +75,7 @@ std::vector<std::string> to_overrides(const DriveOptions& o) {
 void run_drive(const DriveOptions& o) {
   recorder::register_bag_source();  // before loading: the loader accepts only available sources
   sim::register_sim_source();
-  std::string params_file = o.params_file;
-  if (params_file.empty() && std::filesystem::exists("params/driver.yaml")) {
-    params_file = "params/driver.yaml";
-  }
+  const std::string params_file = params_file_or_default(o.params_file, "driver");
   const driver::DriverParams params = driver::load_driver_params(params_file, to_overrides(o));
 
   driver::DriverNodeOptions node_options;

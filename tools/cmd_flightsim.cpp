@@ -160,8 +160,7 @@ std::string gates_text(const std::vector<flightsim::GateCrossing>& crossings) {
 
 void run_flightsim(const FlightsimOptions& o) {
   core::ShutdownSignal shutdown;
-  std::string params_file = o.params_file;
-  if (params_file.empty() && fs::exists("params/flightsim.yaml")) params_file = "params/flightsim.yaml";
+  const std::string params_file = params_file_or_default(o.params_file, "flightsim");
   const flightsim::FlightsimParams params = flightsim::load_flightsim_params(params_file, to_overrides(o));
 
   flightsim::FlightsimNodeOptions options;

@@ -32,8 +32,7 @@ struct PlanOptions {
 };
 
 void run_plan(const PlanOptions& o) {
-  std::string params_file = o.params_file;
-  if (params_file.empty() && std::filesystem::exists("params/planner.yaml")) params_file = "params/planner.yaml";
+  const std::string params_file = params_file_or_default(o.params_file, "planner");
   std::vector<std::string> overrides = o.overrides;
   if (o.gates > 0) overrides.push_back(fmt::format("gate_count:={}", o.gates));
   if (o.laps > 0) overrides.push_back(fmt::format("laps:={}", o.laps));

@@ -10,6 +10,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "node_cli.hpp"
 #include "evrace/core/shutdown.hpp"
 #include "evrace/recorder/player.hpp"
 
@@ -42,8 +43,7 @@ std::string yaml_list(const std::vector<std::string>& items) {
 
 // Flags become ParamFile overrides: the same checks and messages as the YAML.
 recorder::PlayerOptions player_options(const PlayOptions& o) {
-  std::string params_file = o.params_file;
-  if (params_file.empty() && std::filesystem::exists("params/player.yaml")) params_file = "params/player.yaml";
+  const std::string params_file = params_file_or_default(o.params_file, "player");
   std::vector<std::string> ov = o.overrides;
   if (o.rate > 0) ov.push_back(fmt::format("rate:={}", o.rate));
   if (o.afap) ov.push_back("afap:=true");

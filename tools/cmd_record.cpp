@@ -10,6 +10,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "node_cli.hpp"
 #include "evrace/core/clock.hpp"
 #include "evrace/core/shutdown.hpp"
 #include "evrace/recorder/recorder.hpp"
@@ -42,8 +43,7 @@ std::string yaml_list(const std::vector<std::string>& items) {
 }
 
 void run_record(const RecordOptions& o) {
-  std::string params_file = o.params_file;
-  if (params_file.empty() && std::filesystem::exists("params/recorder.yaml")) params_file = "params/recorder.yaml";
+  const std::string params_file = params_file_or_default(o.params_file, "recorder");
   if (o.all && !o.topics.empty()) throw std::invalid_argument("record: --all and a topic list exclude each other");
   std::vector<std::string> overrides = o.overrides;
   std::vector<std::string> topics;

@@ -1,6 +1,7 @@
 // evrace demo: the gate detector over a simulated recording through the DDS stack (see
 // demo_detector.hpp).
 #include "demo_detector.hpp"
+#include "node_cli.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -45,8 +46,7 @@ constexpr const char* kTrainHint =
     "--data DATA --out RUN', then pass --model RUN/model.evnn";
 
 detector::DetectorConfig load_config(const DetectorDemoOptions& o) {
-  std::string params_file = o.params_file;
-  if (params_file.empty() && fs::exists("params/detector.yaml")) params_file = "params/detector.yaml";
+  const std::string params_file = params_file_or_default(o.params_file, "detector");
   std::vector<std::string> overrides = o.overrides;
   if (!o.model.empty()) overrides.push_back("model:=" + driver::yaml_quote(o.model));
   overrides.push_back(fmt::format("threads:={}", o.threads));

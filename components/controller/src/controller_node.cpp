@@ -212,7 +212,6 @@ ControllerNode::TickOutputs ControllerNode::tick(int64_t now_ns, bool planner_ma
   t.link = link_.tick(now_us, setpoint_);
   t.racing = link_.phase() == FlightPhase::Racing;
   t.body = setpoint_;
-  ++counters_.setpoints;
   counters_.commands_sent += t.link.commands.size();
   if (target_pending_) {
     target_pending_ = false;

@@ -1,6 +1,5 @@
 #include "evrace/race/race_capture.hpp"
 
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <fmt/core.h>
 
 #include <deque>
@@ -13,6 +12,7 @@
 #include "evrace/core/interfaces.hpp"
 #include "evrace/core/px4_messages.hpp"
 #include "evrace/core/time_msg.hpp"
+#include "evrace/msgs/cdr.hpp"
 #include "evrace/planner/target_message.hpp"
 #include "evrace/recorder/rosbag_writer.hpp"
 #include "px4_msgs/msg/OffboardControlModePubSubTypes.h"
@@ -28,29 +28,6 @@ namespace {
 
 namespace px4 = core::px4;
 namespace topics = core::topics;
-
-// CDR with its encapsulation header, as a DataWriter puts it on the wire.
-template <class PubSub, class T>
-std::vector<uint8_t> serialize(const T& msg) {
-  PubSub type;
-  T copy = msg;  // the TopicDataType API takes a non-const pointer
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
-  if (!type.serialize(&copy, &payload)) throw std::runtime_error(std::string("cannot serialise ") + type.getName());
-  return {payload.data, payload.data + payload.length};
-}
-
-template <class PubSub, class T>
-bool deserialize(const std::vector<uint8_t>& bytes, T& out) {
-  PubSub type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
-  std::copy(bytes.begin(), bytes.end(), payload.data);
-  payload.length = static_cast<uint32_t>(bytes.size());
-  try {
-    return type.deserialize(&payload, &out);
-  } catch (const std::exception&) {
-    return false;
-  }
-}
 
 std::string qos(bag::Reliability reliability) {
   bag::OfferedQos q;
@@ -90,19 +67,19 @@ uint64_t BagCapture::messages() const { return writer_->messages(); }
 void BagCapture::on_detections(int64_t t_ns, int64_t window_ns, std::span<const planner::GateBox> boxes) {
   const auto t = static_cast<uint64_t>(t_ns);
   writer_->write(detections_, t, t,
-                 serialize<vision_msgs::msg::Detection2DArrayPubSubType>(planner::detection_array(window_ns, "event_camera", boxes)));
+                 msgs::to_cdr<vision_msgs::msg::Detection2DArrayPubSubType>(planner::detection_array(window_ns, "event_camera", boxes)));
 }
 
 void BagCapture::on_tick(int64_t t_ns, const px4::VehicleOdometry& odometry, const px4::VehicleStatus& status,
                          const controller::OffboardOutputs& out) {
   const auto t = static_cast<uint64_t>(t_ns);
-  writer_->write(odometry_, t, t, serialize<px4_msgs::msg::VehicleOdometryPubSubType>(px4::to_msg(odometry)));
-  writer_->write(status_, t, t, serialize<px4_msgs::msg::VehicleStatusPubSubType>(px4::to_msg(status)));
+  writer_->write(odometry_, t, t, msgs::to_cdr<px4_msgs::msg::VehicleOdometryPubSubType>(px4::to_msg(odometry)));
+  writer_->write(status_, t, t, msgs::to_cdr<px4_msgs::msg::VehicleStatusPubSubType>(px4::to_msg(status)));
   writer_->write(heartbeat_, t, t,
-                 serialize<px4_msgs::msg::OffboardControlModePubSubType>(px4::to_msg(out.heartbeat)));
-  writer_->write(setpoint_, t, t, serialize<px4_msgs::msg::TrajectorySetpointPubSubType>(px4::to_msg(out.setpoint)));
+                 msgs::to_cdr<px4_msgs::msg::OffboardControlModePubSubType>(px4::to_msg(out.heartbeat)));
+  writer_->write(setpoint_, t, t, msgs::to_cdr<px4_msgs::msg::TrajectorySetpointPubSubType>(px4::to_msg(out.setpoint)));
   for (const px4::VehicleCommand& c : out.commands) {
-    writer_->write(command_, t, t, serialize<px4_msgs::msg::VehicleCommandPubSubType>(px4::to_msg(c)));
+    writer_->write(command_, t, t, msgs::to_cdr<px4_msgs::msg::VehicleCommandPubSubType>(px4::to_msg(c)));
   }
 }
 
@@ -147,7 +124,7 @@ ReplayResult replay_capture(const std::filesystem::path& bag_path, const StackCo
     const auto t = static_cast<int64_t>(m.log_time_ns);
     if (topic == topics::kDetections) {
       vision_msgs::msg::Detection2DArray msg;
-      if (!deserialize<vision_msgs::msg::Detection2DArrayPubSubType>(m.data, msg)) {
+      if (!msgs::from_cdr<vision_msgs::msg::Detection2DArrayPubSubType>(m.data, msg)) {
         throw std::runtime_error(where() + ": does not decode as vision_msgs/msg/Detection2DArray");
       }
       const std::vector<planner::GateBox> boxes = planner::gate_boxes(msg);
@@ -156,13 +133,13 @@ ReplayResult replay_capture(const std::filesystem::path& bag_path, const StackCo
     } else if (topic == topics::kFmuVehicleOdometry) {
       px4_msgs::msg::VehicleOdometry msg;
       px4::VehicleOdometry o;
-      if (!deserialize<px4_msgs::msg::VehicleOdometryPubSubType>(m.data, msg) || !px4::from_msg(msg, o)) {
+      if (!msgs::from_cdr<px4_msgs::msg::VehicleOdometryPubSubType>(m.data, msg) || !px4::from_msg(msg, o)) {
         throw std::runtime_error(where() + ": not a NED px4_msgs/msg/VehicleOdometry");
       }
       odometry = o;
     } else if (topic == topics::kFmuVehicleStatus) {
       px4_msgs::msg::VehicleStatus msg;
-      if (!deserialize<px4_msgs::msg::VehicleStatusPubSubType>(m.data, msg)) {
+      if (!msgs::from_cdr<px4_msgs::msg::VehicleStatusPubSubType>(m.data, msg)) {
         throw std::runtime_error(where() + ": does not decode as px4_msgs/msg/VehicleStatus");
       }
       if (!odometry) throw std::runtime_error(where() + ": a tick's status before its odometry");
@@ -173,12 +150,12 @@ ReplayResult replay_capture(const std::filesystem::path& bag_path, const StackCo
       const controller::OffboardOutputs out = stack.tick(t, *odometry, status);
       ++result.ticks;
       expected.push_back({std::string(topics::kFmuOffboardControlMode),
-                          serialize<px4_msgs::msg::OffboardControlModePubSubType>(px4::to_msg(out.heartbeat))});
+                          msgs::to_cdr<px4_msgs::msg::OffboardControlModePubSubType>(px4::to_msg(out.heartbeat))});
       expected.push_back({std::string(topics::kFmuTrajectorySetpoint),
-                          serialize<px4_msgs::msg::TrajectorySetpointPubSubType>(px4::to_msg(out.setpoint))});
+                          msgs::to_cdr<px4_msgs::msg::TrajectorySetpointPubSubType>(px4::to_msg(out.setpoint))});
       for (const px4::VehicleCommand& c : out.commands) {
         expected.push_back({std::string(topics::kFmuVehicleCommand),
-                            serialize<px4_msgs::msg::VehicleCommandPubSubType>(px4::to_msg(c))});
+                            msgs::to_cdr<px4_msgs::msg::VehicleCommandPubSubType>(px4::to_msg(c))});
       }
     } else if (topic == topics::kFmuOffboardControlMode || topic == topics::kFmuTrajectorySetpoint ||
                topic == topics::kFmuVehicleCommand) {

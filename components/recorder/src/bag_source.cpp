@@ -9,6 +9,7 @@
 #include "evrace/core/params.hpp"
 #include "evrace/driver/driver_params.hpp"
 #include "evrace/driver/source_registry.hpp"
+#include "evrace/msgs/cdr.hpp"
 
 namespace evrace::recorder {
 
@@ -16,18 +17,6 @@ namespace {
 
 bool is_event_type(const std::string& type) {
   return type == "event_camera_msgs/msg/EventPacket" || type == "event_array_msgs/msg/EventArray";
-}
-
-bool decode_packet(const std::vector<uint8_t>& cdr, event_camera_msgs::msg::EventPacket& out) {
-  event_camera_msgs::msg::EventPacketPubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(cdr.size()));
-  std::copy(cdr.begin(), cdr.end(), payload.data);
-  payload.length = static_cast<uint32_t>(cdr.size());
-  try {
-    return type.deserialize(&payload, &out);
-  } catch (...) {
-    return false;
-  }
 }
 
 }  // namespace
@@ -58,7 +47,7 @@ bool BagSource::next_packet() {
   event_camera_msgs::msg::EventPacket packet;
   while (reader_->next(msg)) {
     if (msg.topic->name != topic_) continue;
-    if (!decode_packet(msg.data, packet)) {
+    if (!msgs::from_cdr<event_camera_msgs::msg::EventPacketPubSubType>(msg.data, packet)) {
       throw bag::BagError(fmt::format("{}: {} message at {} ns is not a valid EventPacket CDR", path_.string(), topic_,
                                       msg.log_time_ns));
     }

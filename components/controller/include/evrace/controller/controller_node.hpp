@@ -54,7 +54,6 @@ struct ControllerNodeCounters {
   uint64_t acks = 0;
   uint64_t denied_acks = 0;        // PX4 answered anything but ACCEPTED
   uint64_t commands_sent = 0;
-  uint64_t setpoints = 0;
   uint64_t publish_failures = 0;
   uint64_t liveliness_lost = 0;    // the planner's writer went away while racing
   FlightPhase phase = FlightPhase::Idle;
