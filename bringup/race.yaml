@@ -15,6 +15,8 @@ launch:
   description: "simulated race: flightsim -> detector -> planner -> controller over Fast DDS, recorded"
   args:
     track: paper                 # paper | random:SEED[:GATES]
+    gate_map: params/gate_maps/paper.yaml  # the track's gate map (`evrace track TRACK --map FILE`):
+                                 # the map-aided planner; "" = the paper's reactive planner
     laps: 1
     speed: 1.0                   # the controller's v_long [m/s]
     model: models/gate_detector.evnn
@@ -30,9 +32,11 @@ launch:
       host: drone
       command: [evrace, detect, --params, params/detector.yaml, --model, "${model}", --threads, "1",
                 --quiet]
-    - name: planner              # detections -> target gate (largest box, association, hold, laps)
+    - name: planner              # detections -> target gate (largest box, association, hold, laps;
+                                 # with the gate map and PX4's odometry: which box, passage, detours)
       host: drone
-      command: [evrace, plan, --params, params/planner.yaml, --laps, "${laps}", --quiet]
+      command: [evrace, plan, --params, params/planner.yaml, --laps, "${laps}", --gate-map, "${gate_map}",
+                --quiet]
     - name: controller           # target -> PX4 offboard (arm, take off, velocity setpoints, land)
       host: drone
       command: [evrace, control, --params, params/controller.yaml, --speed, "${speed}", --quiet]

@@ -6,6 +6,8 @@ launch:
   description: "simulated race, oracle boxes: flightsim -> planner -> controller over Fast DDS"
   args:
     track: paper                 # paper | random:SEED[:GATES]
+    gate_map: params/gate_maps/paper.yaml  # the track's gate map (`evrace track TRACK --map FILE`):
+                                 # the map-aided planner; "" = the paper's reactive planner
     laps: 1
     speed: 1.0                   # the controller's v_long [m/s]
     out: race_out                # trajectory.png and flightsim.json go here
@@ -17,7 +19,7 @@ launch:
       required: true
       delay_s: 0.5
     - name: planner              # truth boxes -> target gate
-      command: [evrace, plan, --params, params/planner.yaml, --laps, "${laps}",
+      command: [evrace, plan, --params, params/planner.yaml, --laps, "${laps}", --gate-map, "${gate_map}",
                 --remap, "/detector/detections:=/flightsim/gate_truth", --quiet]
     - name: controller           # target -> PX4 offboard
       command: [evrace, control, --params, params/controller.yaml, --speed, "${speed}", --quiet]

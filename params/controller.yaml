@@ -19,6 +19,9 @@ controller:
     search_speed: 0.3           # [m/s] forward speed while searching; range 0..10
     search_yaw_rate: 0.75       # [rad/s] yaw rate while searching (positive = counter-clockwise
                                 # seen from above); range -10..10
+    k_search_yaw: 1.5           # [rad/s per rad] with the planner's gate map: search toward the
+                                # next gate's bearing, up to |search_yaw_rate| (0 = off);
+                                # range 0..100
     land_after_s: 10.0          # [s] no target this long: land (latched); range 0.01..3600
     stale_after_s: 0.25         # [s] no detection message this long: hover; range 0.001..60
     image_width: 240            # [px] sensor width (I_cx = width / 2); range 1..4096

@@ -25,3 +25,22 @@ planner:
     image_height: 180           # [px] sensor height; range 1..4096
     status_rate_hz: 5.0         # [Hz] RaceStatus rate (it is also published on every change);
                                 # range 0.1..1000
+    gate_map: ""                # gate map file (PX4 NED, gate_map.hpp; `evrace track --map`);
+                                # empty: the paper's reactive planner
+    camera_hfov_deg: 60.0       # [deg] with a map: the camera's horizontal field of view;
+                                # range 1..179
+    camera_vfov_deg: 50.0       # [deg] with a map: the camera's vertical field of view;
+                                # range 1..179
+    gate_frame_m: 0.2           # [m] with a map: width of the gates' frame bars; range 0..10
+    map_bearing_tol_deg: 5.0    # [deg] with a map: a new target's bearing within this of the map's
+                                # next gate; range 0..180
+    map_radius_m: 0.5           # [m] with a map: plus the angle this subtends at the gate's
+                                # distance (the map's error); range 0..100
+    map_size_ratio: 1.6         # [-] with a map: a new target's height within this factor of the
+                                # map's prediction; range 1..100
+    map_passage_margin_m: 0.75  # [m] with a map: crossing the mapped gate this far outside its
+                                # opening still passes it; range 0..100
+    map_passage_after_m: 0.5    # [m] with a map: passed once this far through the mapped gate
+                                # (clear of its frame); range 0..100
+    map_detour_clearance_m: 0.6  # [m] with a map: clearance kept from the frame of a gate just
+                                 # passed; range 0..10

@@ -30,6 +30,7 @@ add_executable(evrace
   cmd_plan.cpp
   cmd_control.cpp
   cmd_monitor.cpp
+  cmd_track.cpp
   race_setup.cpp
   progress.cpp)
 target_include_directories(evrace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,12 +2,15 @@
 // with the detector and with the oracle) and how many gates and laps each got through: the
 // closed loop's figure of merit, with perception (detector vs oracle) told apart from control.
 // Races run in parallel (--jobs), each single-threaded; results do not depend on --jobs.
+// Planners: "reactive" (the paper's) and "map" (given the track's gate map, with --map-noise-m).
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include <fmt/core.h>
 
@@ -25,6 +28,8 @@ struct BenchRaceOptions {
   uint64_t seed = 1;
   std::vector<double> speeds{1, 2, 3};
   std::vector<std::string> gates{"oracle", "detector"};
+  std::vector<std::string> planners{"reactive", "map"};
+  double map_noise_m = 0.0;
   std::string model;
   double light = 1.0;
   int laps = 1;
@@ -35,6 +40,7 @@ struct BenchRaceOptions {
 
 struct Job {
   std::string gates;
+  std::string planner;
   double speed = 0;
   int track = 0;
 };
@@ -48,8 +54,10 @@ struct Tally {
 void run(const BenchRaceOptions& o) {
   std::vector<Job> jobs;
   for (const std::string& g : o.gates) {
-    for (double v : o.speeds) {
-      for (int k = 0; k < o.tracks; ++k) jobs.push_back({g, v, k});
+    for (const std::string& p : o.planners) {
+      for (double v : o.speeds) {
+        for (int k = 0; k < o.tracks; ++k) jobs.push_back({g, p, v, k});
+      }
     }
   }
   // The controller's params (its defaults and the overrides, checked once); v_long per job.
@@ -74,6 +82,9 @@ void run(const BenchRaceOptions& o) {
         c.control.v_long = j.speed;
         c.camera = flightsim::flight_camera_config(o.light);
         c.time_limit_s = 30.0 + 60.0 * o.laps / j.speed;
+        c.gate_map = j.planner == "map";
+        c.map_noise_m = o.map_noise_m;
+        c.map_noise_seed = c.track.gates.size() * 1000 + static_cast<uint64_t>(j.track);
         const std::unique_ptr<race::GateSource> source = factory->second.make();
         results[i] = race::run_race(c, *source);
         std::lock_guard lock(print);
@@ -91,11 +102,11 @@ void run(const BenchRaceOptions& o) {
   fmt::print(stderr, "\n");
   if (failure) std::rethrow_exception(failure);
 
-  std::map<std::pair<std::string, double>, Tally> tally;
+  std::map<std::tuple<std::string, std::string, double>, Tally> tally;
   nlohmann::json all = nlohmann::json::array();
   for (size_t i = 0; i < jobs.size(); ++i) {
     const race::RaceResult& r = results[i];
-    Tally& t = tally[{jobs[i].gates, jobs[i].speed}];
+    Tally& t = tally[{jobs[i].gates, jobs[i].planner, jobs[i].speed}];
     ++t.races;
     t.gates_in_order += r.gates_in_order;
     t.gates_total += r.gates_total;
@@ -106,16 +117,21 @@ void run(const BenchRaceOptions& o) {
     nlohmann::json j = race_json(r);
     j.erase("decisions");
     j["speed"] = jobs[i].speed;
+    j["planner"] = jobs[i].planner;
     j["track_seed"] = o.seed + static_cast<uint64_t>(jobs[i].track);
     all.push_back(j);
   }
   fmt::print("bench race: {} random 4-gate tracks (seeds {}..{}), {} lap{}, light {:.0f} %, lockstep\n",
              o.tracks, o.seed, o.seed + static_cast<uint64_t>(o.tracks) - 1, o.laps, o.laps == 1 ? "" : "s",
              100 * o.light);
-  fmt::print("| gates from | speed [m/s] | gates passed in order | laps finished | crashes | mean lap [s] | wall per race [s] |\n");
-  fmt::print("|---|---|---|---|---|---|---|\n");
+  if (std::count(o.planners.begin(), o.planners.end(), "map")) {
+    fmt::print("map: the track's gates, noise {} m per axis\n", o.map_noise_m);
+  }
+  fmt::print("| gates from | planner | speed [m/s] | gates passed in order | laps finished | crashes | mean lap [s] | wall per race [s] |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|\n");
   for (const auto& [key, t] : tally) {
-    fmt::print("| {} | {:.1f} | {}/{} ({:.1f} %) | {}/{} | {} | {} | {:.1f} |\n", key.first, key.second,
+    fmt::print("| {} | {} | {:.1f} | {}/{} ({:.1f} %) | {}/{} | {} | {} | {:.1f} |\n", std::get<0>(key),
+               std::get<1>(key), std::get<2>(key),
                t.gates_in_order, t.gates_total, 100.0 * t.gates_in_order / std::max(1, t.gates_total), t.finished,
                t.races, t.crashed,
                t.finished ? fmt::format("{:.1f}", t.race_time_s / t.finished / o.laps) : std::string("-"),
@@ -139,6 +155,10 @@ void register_bench_race(CLI::App& bench) {
   cmd->add_option("--speeds", o->speeds, "Forward speeds v_long [m/s]")->delimiter(',')->capture_default_str();
   cmd->add_option("--gates", o->gates, "Gate sources: detector, oracle")->delimiter(',')
       ->check(CLI::IsMember({"detector", "oracle"}))->capture_default_str();
+  cmd->add_option("--planners", o->planners, "Planners: reactive (the paper's), map (given the track's gate map)")
+      ->delimiter(',')->check(CLI::IsMember({"reactive", "map"}))->capture_default_str();
+  cmd->add_option("--map-noise-m", o->map_noise_m, "Gate map error: Gaussian, per axis [m]")
+      ->check(CLI::Range(0.0, 5.0))->capture_default_str();
   cmd->add_option("--model", o->model, "Model file (default: the shipped one)");
   cmd->add_option("--light", o->light, "Light level (1 = 100 %)")->check(CLI::Range(0.01, 2.0))->capture_default_str();
   cmd->add_option("--laps", o->laps, "Laps per race")->check(CLI::Range(1, 100))->capture_default_str();

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct PlanOptions {
   std::vector<std::string> overrides;
   int gates = 0;
   int laps = 0;
+  std::optional<std::string> gate_map;
   NodeCli node;
   double duration_s = 0;
   bool quiet = false;
@@ -36,13 +38,17 @@ void run_plan(const PlanOptions& o) {
   std::vector<std::string> overrides = o.overrides;
   if (o.gates > 0) overrides.push_back(fmt::format("gate_count:={}", o.gates));
   if (o.laps > 0) overrides.push_back(fmt::format("laps:={}", o.laps));
-  const planner::PlannerNodeParams params = planner::load_planner_params(params_file, overrides);
+  if (o.gate_map) overrides.push_back(fmt::format("gate_map:='{}'", *o.gate_map));
+  const planner::PlannerNodeParams loaded = planner::load_planner_params(params_file, overrides);
 
   core::ShutdownSignal shutdown;
-  planner::PlannerNode node(params, participant_options(planner::PlannerNode::default_participant(), o.node));
-  fmt::print("evrace plan: {} gates x {} laps, confirm {} windows, hold {} s\n",
+  planner::PlannerNode node(loaded, participant_options(planner::PlannerNode::default_participant(), o.node));
+  const planner::PlannerNodeParams& params = node.params();  // gate_count from the gate map, if any
+  fmt::print("evrace plan: {} gates x {} laps, confirm {} windows, hold {} s; {}\n",
              params.planner.gate_count, params.planner.laps, params.planner.confirm_windows,
-             params.planner.hold_s);
+             params.planner.hold_s,
+             params.gate_map.empty() ? std::string("reactive (the paper's planner)")
+                                     : fmt::format("map-aided ({}; pose from PX4's odometry)", params.gate_map));
   fmt::print("  subscribes {} (vision_msgs/msg/Detection2DArray), publishes {} "
              "(evrace_msgs/msg/TargetGate) and {} (evrace_msgs/msg/RaceStatus); Ctrl-C stops\n",
              node.input_topic(), node.target_topic(), node.status_topic());
@@ -78,6 +84,12 @@ void run_plan(const PlanOptions& o) {
              c.messages, c.targets_published, c.planner.acquisitions, c.planner.passages,
              c.planner.drops, c.planner.rejected_boxes, c.planner.rejected_windows, d.gates_passed,
              d.finished ? "finished" : "not finished", c.errors, c.publish_failures);
+  if (!params.gate_map.empty()) {
+    fmt::print("  map: {} poses ({} rejected), {} passages by the map, {} boxes not where it put the next "
+               "gate, {} windows around a passed gate's frame\n",
+               c.odometry, c.rejected_odometry, c.planner.map_passages, c.planner.map_rejected_boxes,
+               c.planner.detour_windows);
+  }
   const core::StatsSnapshot total = node.total_latency();
   if (total.window_count > 0) {
     fmt::print("  latency: last event of the window -> target published p50 {:.2f} p99 {:.2f} ms over {} "
@@ -99,6 +111,9 @@ void register_plan(CLI::App& app) {
   cmd->add_option("--gates", o->gates, "Gates in a lap (the params file's gate_count otherwise)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--laps", o->laps, "Laps (the params file's laps otherwise)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--gate-map", o->gate_map,
+                  "Gate map file (`evrace track TRACK --map FILE`): the map-aided planner, beyond the "
+                  "paper; '' = the paper's reactive planner (the params file's gate_map otherwise)");
   add_node_cli(*cmd, o->node);
   cmd->add_option("--duration-s", o->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);

@@ -34,6 +34,8 @@ struct RaceOptions {
   std::vector<std::string> controller_overrides;
   std::string out = "evrace_race";
   std::string capture;
+  bool gate_map = false;
+  double map_noise_m = 0.0;
   bool quiet = false;
 };
 
@@ -43,6 +45,8 @@ void run(const RaceOptions& o) {
   config.laps = o.laps;
   config.time_limit_s = o.time_limit_s;
   config.timing.latency_s = o.latency_ms * 1e-3;
+  config.gate_map = o.gate_map;
+  config.map_noise_m = o.map_noise_m;
   config.camera = flightsim::flight_camera_config(o.light);
   if (!o.controller_params.empty() || !o.controller_overrides.empty()) {
     config.control = controller::load_controller_params(o.controller_params, o.controller_overrides);
@@ -110,6 +114,10 @@ void register_race(CLI::App& app) {
       ->check(CLI::Range(0.0, 5000.0))->capture_default_str();
   cmd->add_option("--controller-params", o->controller_params, "Controller params file (params/controller.yaml)");
   cmd->add_option("-p,--param", o->controller_overrides, "Controller override key:=value (repeatable)");
+  cmd->add_flag("--gate-map", o->gate_map,
+                 "Map-aided planner (beyond the paper): the planner is given the track's gate map");
+  cmd->add_option("--map-noise-m", o->map_noise_m, "With --gate-map: the map's error, Gaussian per axis [m]")
+      ->check(CLI::Range(0.0, 5.0))->capture_default_str();
   cmd->add_option("-o,--out", o->out, "Output folder")->capture_default_str();
   cmd->add_option("--capture", o->capture,
                   "Also write the stack's inputs and outputs as a rosbag2 MCAP folder (must not exist; "

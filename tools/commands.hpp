@@ -26,6 +26,7 @@ void register_flightsim(CLI::App& app);  // cmd_flightsim.cpp: simulated PX4 dro
 void register_plan(CLI::App& app);       // cmd_plan.cpp: race planner participant (detections -> target gate)
 void register_control(CLI::App& app);    // cmd_control.cpp: controller participant (target -> PX4 offboard)
 void register_monitor(CLI::App& app);    // cmd_monitor.cpp: the race at a glance, one line per second (ground)
+void register_track(CLI::App& app);      // cmd_track.cpp: a track's gates and its gate map
 void register_bench(CLI::App& app);      // cmd_bench.cpp: `evrace bench transport` (decode and file figures: benchmarks/)
 
 // `evrace bench detector` (cmd_bench_detector.cpp), added to the bench subcommand by register_bench.

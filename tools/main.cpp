@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   evrace::tools::register_plan(app);
   evrace::tools::register_control(app);
   evrace::tools::register_monitor(app);
+  evrace::tools::register_track(app);
   evrace::tools::register_bench(app);
   try {
     app.parse(argc, argv);

@@ -51,6 +51,9 @@ nlohmann::json race_json(const race::RaceResult& r) {
   j["planner_rejected_boxes"] = r.planner.rejected_boxes;
   j["planner_acquisitions"] = r.planner.acquisitions;
   j["planner_drops"] = r.planner.drops;
+  j["planner_map_passages"] = r.planner.map_passages;
+  j["planner_map_rejected_boxes"] = r.planner.map_rejected_boxes;
+  j["planner_detour_windows"] = r.planner.detour_windows;
   j["controller_rejected_targets"] = r.control.rejected_targets;
   j["px4_denied_commands"] = r.px4.denied_commands;
   j["px4_offboard_losses"] = r.px4.offboard_losses;

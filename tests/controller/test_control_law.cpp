@@ -87,6 +87,25 @@ TEST(Failsafe, GivenAGatePassed_WhenNoNewTarget_ThenSearchAtOnceUntilATargetCome
   EXPECT_EQ(s.mode, Mode::Track);
 }
 
+TEST(Failsafe, GivenAMapBearing_WhenSearching_ThenTurnTowardItWithinTheSearchRate) {
+  ImageBasedController c(fast_params());
+  track(c, 0, 100 * kMs, 120, 90);
+  c.on_gate_passed(110 * kMs);
+  EXPECT_DOUBLE_EQ(c.update(115 * kMs).yaw_rate, c.params().search_yaw_rate);  // no bearing: the fixed turn
+  ASSERT_TRUE(c.on_search_bearing(120 * kMs, 0.2));  // the next gate 0.2 rad to the right
+  Setpoint s = c.update(120 * kMs);
+  EXPECT_EQ(s.mode, Mode::Search);
+  EXPECT_NEAR(s.yaw_rate, -c.params().k_search_yaw * 0.2, 1e-12);  // FLU: right is negative
+  ASSERT_TRUE(c.on_search_bearing(130 * kMs, -2.5));  // far to the left: saturated
+  EXPECT_NEAR(c.update(130 * kMs).yaw_rate, std::abs(c.params().search_yaw_rate), 1e-12);
+  EXPECT_FALSE(c.on_search_bearing(140 * kMs, std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_FALSE(c.on_search_bearing(140 * kMs, 7.0));
+  EXPECT_EQ(c.counters().rejected_targets, 2u);
+  s = track(c, 150 * kMs, 170 * kMs, 120, 90);  // tracking: the image steers, not the map
+  EXPECT_EQ(s.mode, Mode::Track);
+  EXPECT_DOUBLE_EQ(s.yaw_rate, 0.0);
+}
+
 TEST(Failsafe, GivenNoTargetButFreshDetections_WhenTimePasses_ThenSearchThenLandLatched) {
   ImageBasedController c(fast_params());  // search after 1 s, land after 10 s
   track(c, 0, 100 * kMs, 120, 90);

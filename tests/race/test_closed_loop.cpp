@@ -2,6 +2,8 @@
 // passes the gate, the same way on every run; the timed detector's latency and skipping.
 #include <gtest/gtest.h>
 
+#include "evrace/flightsim/track.hpp"
+#include "evrace/planner/gate_map.hpp"
 #include "evrace/race/race_runner.hpp"
 
 namespace evrace::race {
@@ -64,6 +66,36 @@ TEST(ClosedLoop, GivenNoGateSeen_WhenRaced_ThenTheFailsafeSearchesAndNothingIsPa
   bool searched = false;
   for (const PathSample& s : r.path) searched |= s.mode == controller::Mode::Search;
   EXPECT_TRUE(searched);
+}
+
+TEST(MapAided, GivenTheCommittedPaperMap_WhenComparedWithTheTrack_ThenTheyAgree) {
+  const planner::GateMap file = planner::load_gate_map(EVRACE_GATE_MAPS_DIR "/paper.yaml");
+  const planner::GateMap track = track_gate_map(flightsim::paper_track());
+  ASSERT_EQ(file.gates.size(), track.gates.size());
+  for (size_t i = 0; i < file.gates.size(); ++i) {
+    EXPECT_NEAR(file.gates[i].north, track.gates[i].north, 1e-3) << i;
+    EXPECT_NEAR(file.gates[i].east, track.gates[i].east, 1e-3) << i;
+    EXPECT_NEAR(file.gates[i].down, track.gates[i].down, 1e-3) << i;
+    EXPECT_NEAR(planner::wrap_angle(file.gates[i].yaw - track.gates[i].yaw), 0, 1e-3) << i;
+  }
+}
+
+TEST(MapAided, GivenATurnBackThroughTheGateJustPassed_WhenMapAided_ThenTheLapIsFlownWhereReactiveCrashes) {
+  // random:11 at 1 m/s: past gate 1 the reactive planner takes gate 1 itself, seen from behind,
+  // and flies into its frame; the map rejects that box, steers around the frame, and the lap
+  // is flown (docs/PERFORMANCE.md, bench race).
+  RaceConfig c;
+  c.track = flightsim::random_track(11);
+  c.time_limit_s = 60;
+  OracleGates a, b;
+  const RaceResult reactive = run_race(c, a);
+  EXPECT_EQ(reactive.end, RaceEnd::Crashed) << reactive.reason;
+  c.gate_map = true;
+  const RaceResult mapped = run_race(c, b);
+  EXPECT_EQ(mapped.end, RaceEnd::Finished) << mapped.reason;
+  EXPECT_EQ(mapped.gates_in_order, 4);
+  EXPECT_GT(mapped.planner.map_rejected_boxes, 0u);
+  EXPECT_GT(mapped.planner.detour_windows, 0u);
 }
 
 class CountingSource : public GateSource {

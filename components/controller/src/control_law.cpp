@@ -36,6 +36,7 @@ void validate(const ControlParams& p) {
   require_non_negative("k_yaw", p.k_yaw);
   require_non_negative("max_yaw_rate", p.max_yaw_rate);
   require_non_negative("search_speed", p.search_speed);
+  require_non_negative("k_search_yaw", p.k_search_yaw);
   if (!(p.max_accel > 0.0) || !std::isfinite(p.max_accel)) {
     throw std::invalid_argument(fmt::format("controller: max_accel = {} must be > 0", p.max_accel));
   }
@@ -92,6 +93,15 @@ bool ImageBasedController::on_target(int64_t t_ns, double centre_x, double centr
   return true;
 }
 
+bool ImageBasedController::on_search_bearing(int64_t t_ns, double bearing_rad) {
+  if (!std::isfinite(bearing_rad) || std::abs(bearing_rad) > 4.0 || t_ns < last_input_ns_) {
+    ++counters_.rejected_targets;
+    return false;
+  }
+  search_bearing_ = bearing_rad;
+  return true;
+}
+
 void ImageBasedController::on_gate_passed(int64_t t_ns) {
   if (t_ns < last_input_ns_) {
     ++counters_.rejected_targets;
@@ -124,6 +134,11 @@ Setpoint ImageBasedController::command(int64_t now_ns) const {
     s.mode = Mode::Search;
     s.vx = params_.search_speed;
     s.yaw_rate = params_.search_yaw_rate;
+    if (search_bearing_ && params_.k_search_yaw > 0) {
+      // Toward the map's next gate (bearing right positive, yaw rate FLU left positive), still
+      // at search_speed: turning on the spot behind a gate measured worse (frames met later).
+      s.yaw_rate = -saturate(params_.k_search_yaw * *search_bearing_, std::abs(params_.search_yaw_rate));
+    }
     return s;
   }
   const double ex = 0.5 * params_.image_width - target_x_;   // I_cx - c_x

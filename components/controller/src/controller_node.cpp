@@ -1,6 +1,7 @@
 #include "evrace/controller/controller_node.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 #include "evrace/core/clock.hpp"
@@ -149,6 +150,10 @@ void ControllerNode::on_target(const evrace_msgs::msg::TargetGate& msg) {
     if (msg.state() == TargetC::STATE_TRACKING || msg.state() == TargetC::STATE_HOLDING) {
       const auto& c = msg.bbox().center().position();
       if (!law_.on_target(now, c.x(), c.y())) ++counters_.rejected_targets;
+    }
+    // NaN: the planner has no gate map (the paper's reactive search).
+    if (!std::isnan(msg.next_gate_bearing()) && !law_.on_search_bearing(now, msg.next_gate_bearing())) {
+      ++counters_.rejected_targets;
     }
     target_pending_ = true;
     pending_stamp_ns_ = stamp;

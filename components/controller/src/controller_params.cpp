@@ -37,6 +37,8 @@ const core::ParamTable<ControllerNodeParams>& controller_param_table() {
     t.add("search_speed", member_path(&N::law, &P::search_speed), "m/s", Range{0, 10}, "forward speed while searching");
     t.add("search_yaw_rate", member_path(&N::law, &P::search_yaw_rate), "rad/s", Range{-10, 10},
           "yaw rate while searching (positive = counter-clockwise seen from above)");
+    t.add("k_search_yaw", member_path(&N::law, &P::k_search_yaw), "rad/s per rad", Range{0, 100},
+          "with the planner's gate map: search toward the next gate's bearing, up to |search_yaw_rate| (0 = off)");
     t.add("land_after_s", member_path(&N::law, &P::land_after_s), "s", Range{0.01, 3600}, "no target this long: land (latched)");
     t.add("stale_after_s", member_path(&N::law, &P::stale_after_s), "s", Range{0.001, 60}, "no detection message this long: hover");
     t.add("image_width", member_path(&N::law, &P::image_width), "px", Range{1, 4096}, "sensor width (I_cx = width / 2)");

@@ -28,10 +28,7 @@ std::array<float, 3> flu_velocity_to_ned(double vx, double vy, double vz, double
           static_cast<float>(-vz)};
 }
 
-double yaw_from_quaternion(const std::array<float, 4>& q) {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
-}
+double yaw_from_quaternion(const std::array<float, 4>& q) { return core::px4::yaw_of(q); }
 
 OffboardLink::OffboardLink(const OffboardLinkParams& params) : params_(params) {
   auto positive = [](double v, const char* name) {

@@ -1,10 +1,12 @@
 #include "evrace/planner/planner_node.hpp"
 
 #include <chrono>
+#include <cmath>
 
 #include "evrace/core/clock.hpp"
 #include "evrace/core/interfaces.hpp"
 #include "evrace/core/logging.hpp"
+#include "evrace/core/px4_messages.hpp"
 #include "evrace/core/time_msg.hpp"
 #include "evrace/planner/target_message.hpp"
 
@@ -23,6 +25,18 @@ uint64_t status_key(const TargetDecision& d, bool started) {
          (uint64_t{d.gates_passed} << 32) | (uint64_t{d.lap} << 16) | uint64_t{d.gate_index};
 }
 
+// With a gate map, the lap is the map's gates (gate_count follows it).
+PlannerNodeParams with_map(PlannerNodeParams params, GateMap& map) {
+  if (params.gate_map.empty()) return params;
+  map = load_gate_map(params.gate_map);
+  if (map.gates.size() != params.planner.gate_count) {
+    logger().info("gate_count {} from the gate map {} (params: {})", map.gates.size(), params.gate_map,
+                  params.planner.gate_count);
+    params.planner.gate_count = static_cast<uint32_t>(map.gates.size());
+  }
+  return params;
+}
+
 }  // namespace
 
 core::ParticipantOptions PlannerNode::default_participant() {
@@ -32,7 +46,11 @@ core::ParticipantOptions PlannerNode::default_participant() {
 }
 
 PlannerNode::PlannerNode(const PlannerNodeParams& params, core::ParticipantOptions participant)
-    : params_(params), planner_(params.planner) {
+    : PlannerNode(params, std::move(participant), GateMap{}) {}
+
+PlannerNode::PlannerNode(const PlannerNodeParams& params, core::ParticipantOptions participant, GateMap map)
+    : params_(with_map(params, map)), planner_(params_.planner) {
+  if (!map.gates.empty()) planner_.set_map(std::move(map));
   participant_ = std::make_unique<core::Participant>(std::move(participant));
   target_pub_ = std::make_unique<core::Publisher<TargetPubSub>>(*participant_, core::topics::kTarget,
                                                                 core::profiles::default_writer);
@@ -58,6 +76,19 @@ void PlannerNode::start() {
         }
       },
       core::profiles::default_reader);
+  if (planner_.has_map()) {
+    odometry_sub_ = std::make_unique<core::Subscriber<OdometryPubSub>>(
+        *participant_, core::topics::kFmuVehicleOdometry,
+        [this](px4_msgs::msg::VehicleOdometry& msg) {
+          try {
+            on_odometry(msg);
+          } catch (const std::exception& e) {
+            std::lock_guard lock(mutex_);
+            if (counters_.errors++ == 0) logger().error("vehicle_odometry: {}", e.what());
+          }
+        },
+        core::profiles::sensor_reader);
+  }
   timer_ = std::thread([this] { run_status_timer(); });
   diagnostics_->start();
 }
@@ -69,6 +100,7 @@ void PlannerNode::stop() {
   }
   timer_cv_.notify_all();
   subscriber_.reset();
+  odometry_sub_.reset();
   if (timer_.joinable()) timer_.join();
   if (diagnostics_) diagnostics_->stop();
 }
@@ -105,6 +137,20 @@ void PlannerNode::on_detections(const vision_msgs::msg::Detection2DArray& msg) {
   }
   if (status && status_sent) ++counters_.status_published;
   counters_.publish_failures += (sent ? 0 : 1) + (status_sent ? 0 : 1);
+}
+
+void PlannerNode::on_odometry(const px4_msgs::msg::VehicleOdometry& msg) {
+  core::px4::VehicleOdometry o;
+  const bool ned = core::px4::from_msg(msg, o);
+  const MapPose pose{o.position[0], o.position[1], o.position[2], core::px4::yaw_of(o.q)};
+  std::lock_guard lock(mutex_);
+  if (!ned || o.timestamp_us == 0 || !std::isfinite(pose.north) || !std::isfinite(pose.east) ||
+      !std::isfinite(pose.down) || !std::isfinite(pose.yaw)) {
+    ++counters_.rejected_odometry;
+    return;
+  }
+  ++counters_.odometry;
+  planner_.on_pose(pose);
 }
 
 evrace_msgs::msg::RaceStatus PlannerNode::make_status_locked(int64_t now_ns) {

@@ -46,6 +46,26 @@ const core::ParamTable<PlannerNodeParams>& planner_param_table() {
           "sensor height");
     t.add("status_rate_hz", &N::status_rate_hz, "Hz", Range{0.1, 1000},
           "RaceStatus rate (it is also published on every change)");
+    t.add("gate_map", &N::gate_map, "",
+          "gate map file (PX4 NED, gate_map.hpp; `evrace track --map`); empty: the paper's reactive planner");
+    t.add("camera_hfov_deg", member_path(&N::planner, &P::camera_hfov_deg), "deg", Range{1, 179},
+          "with a map: the camera's horizontal field of view");
+    t.add("camera_vfov_deg", member_path(&N::planner, &P::camera_vfov_deg), "deg", Range{1, 179},
+          "with a map: the camera's vertical field of view");
+    t.add("gate_frame_m", member_path(&N::planner, &P::gate_frame_m), "m", Range{0, 10},
+          "with a map: width of the gates' frame bars");
+    t.add("map_bearing_tol_deg", member_path(&N::planner, &P::map_bearing_tol_deg), "deg", Range{0, 180},
+          "with a map: a new target's bearing within this of the map's next gate");
+    t.add("map_radius_m", member_path(&N::planner, &P::map_radius_m), "m", Range{0, 100},
+          "with a map: plus the angle this subtends at the gate's distance (the map's error)");
+    t.add("map_size_ratio", member_path(&N::planner, &P::map_size_ratio), "-", Range{1, 100},
+          "with a map: a new target's height within this factor of the map's prediction");
+    t.add("map_passage_margin_m", member_path(&N::planner, &P::map_passage_margin_m), "m", Range{0, 100},
+          "with a map: crossing the mapped gate this far outside its opening still passes it");
+    t.add("map_passage_after_m", member_path(&N::planner, &P::map_passage_after_m), "m", Range{0, 100},
+          "with a map: passed once this far through the mapped gate (clear of its frame)");
+    t.add("map_detour_clearance_m", member_path(&N::planner, &P::map_detour_clearance_m), "m",
+          Range{0, 10}, "with a map: clearance kept from the frame of a gate just passed");
     return t;
   }();
   return table;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -19,6 +20,8 @@ void check(double value, double lo, double hi, const char* name) {
 }
 
 double area(const GateBox& b) { return b.w * b.h; }
+
+constexpr double kMaxPoseStepM = 2.0;  // [m] between two poses, or no passage is read from them
 
 }  // namespace
 
@@ -45,6 +48,15 @@ void validate(const PlannerParams& p) {
   check(p.laps, 1, 1000, "laps");
   check(p.image_width, 1, 1e5, "image_width");
   check(p.image_height, 1, 1e5, "image_height");
+  check(p.camera_hfov_deg, 1, 179, "camera_hfov_deg");
+  check(p.map_bearing_tol_deg, 0, 180, "map_bearing_tol_deg");
+  check(p.map_radius_m, 0, 100, "map_radius_m");
+  check(p.map_passage_margin_m, 0, 100, "map_passage_margin_m");
+  check(p.map_passage_after_m, 0, 100, "map_passage_after_m");
+  check(p.camera_vfov_deg, 1, 179, "camera_vfov_deg");
+  check(p.map_size_ratio, 1, 100, "map_size_ratio");
+  check(p.gate_frame_m, 0, 10, "gate_frame_m");
+  check(p.map_detour_clearance_m, 0, 10, "map_detour_clearance_m");
 }
 
 double iou(const GateBox& a, const GateBox& b) {
@@ -56,6 +68,87 @@ double iou(const GateBox& a, const GateBox& b) {
 }
 
 RacePlanner::RacePlanner(const PlannerParams& params) : params_(params) { validate(params_); }
+
+void RacePlanner::set_map(GateMap map) {
+  validate(map);
+  if (map.gates.size() != params_.gate_count) {
+    throw std::invalid_argument(fmt::format("planner: the gate map has {} gates, gate_count is {}",
+                                            map.gates.size(), params_.gate_count));
+  }
+  map_ = std::move(map);
+}
+
+void RacePlanner::on_pose(const MapPose& pose) {
+  if (!has_map()) return;
+  // A jump (an estimator reset, or the first pose after a default one) is not a path.
+  const bool jump = pose_ && std::hypot(pose.north - pose_->north, pose.east - pose_->east,
+                                        pose.down - pose_->down) > kMaxPoseStepM;
+  if (pose_ && !jump && !last_.finished) {
+    // The plane map_passage_after_m behind the gate: turning for the next gate while still in
+    // the opening would swing the drone into the frame.
+    MappedGate behind = map_.gates[last_.gate_index];
+    behind.north += params_.map_passage_after_m * std::cos(behind.yaw);
+    behind.east += params_.map_passage_after_m * std::sin(behind.yaw);
+    if (crossed(behind, *pose_, pose, params_.map_passage_margin_m)) map_passed_ = true;
+  }
+  pose_ = pose;
+}
+
+bool RacePlanner::where_map_expects(const GateBox& box) const {
+  const MappedGate& gate = map_.gates[last_.gate_index];
+  const double distance = std::hypot(gate.north - pose_->north, gate.east - pose_->east);
+  const double deg = std::numbers::pi / 180;
+  const double tolerance =
+      params_.map_bearing_tol_deg * deg + std::atan2(params_.map_radius_m, std::max(distance, 0.1));
+  const double seen = box_bearing(box.cx, params_.image_width, params_.camera_hfov_deg * deg);
+  if (std::abs(wrap_angle(seen - bearing_to(gate, *pose_))) > tolerance) return false;
+  // Its height (a gate's height does not shrink when it is seen at an angle) from the map's
+  // distance, give or take map_radius_m and a factor map_size_ratio: a close gate just passed,
+  // seen from behind in the same direction as a far next one, is far too large.
+  const double fy = 0.5 * params_.image_height / std::tan(0.5 * params_.camera_vfov_deg * deg);
+  const double outer = gate.inner_m + 2 * params_.gate_frame_m;
+  const double tallest = fy * outer / std::max(distance - params_.map_radius_m, 0.3) * params_.map_size_ratio;
+  const double shortest = fy * outer / (distance + params_.map_radius_m) / params_.map_size_ratio;
+  const double h = std::min(box.h, static_cast<double>(params_.image_height));
+  return h <= tallest && (h >= shortest || h >= 0.95 * params_.image_height);
+}
+
+std::optional<MapPose> RacePlanner::detour() const {
+  if (!has_map() || !pose_ || last_.gates_passed == 0 || map_.gates.size() < 2 || last_.finished) return {};
+  const size_t n_gates = map_.gates.size();
+  const MappedGate& passed = map_.gates[(last_.gate_index + n_gates - 1) % n_gates];
+  const MappedGate& next = map_.gates[last_.gate_index];
+  const double nn = std::cos(passed.yaw), ne = std::sin(passed.yaw);  // normal
+  auto along = [&](double north, double east) { return (north - passed.north) * nn + (east - passed.east) * ne; };
+  auto across = [&](double north, double east) { return -(north - passed.north) * ne + (east - passed.east) * nn; };
+  const double s_pose = along(pose_->north, pose_->east), s_next = along(next.north, next.east);
+  if (!(s_pose > 0 && s_next < 0)) return {};  // the next gate is not back through the passed one's plane
+  const double t = s_pose / (s_pose - s_next);
+  const double u = (1 - t) * across(pose_->north, pose_->east) + t * across(next.north, next.east);
+  const double half = 0.5 * passed.inner_m + params_.gate_frame_m;
+  if (std::abs(u) >= half + params_.map_detour_clearance_m) return {};  // the way is clear of its frame
+  const double side = u != 0 ? std::copysign(1.0, u) : std::copysign(1.0, across(next.north, next.east));
+  const double out = half + 2 * params_.map_detour_clearance_m, back = -0.3;
+  MapPose point = *pose_;
+  point.north = passed.north + back * nn - side * out * ne;
+  point.east = passed.east + back * ne + side * out * nn;
+  return point;
+}
+
+const TargetDecision& RacePlanner::with_bearing() {
+  last_.next_gate_bearing.reset();
+  if (has_map() && pose_ && !last_.finished) {
+    if (const auto around = detour()) {
+      MappedGate waypoint;
+      waypoint.north = around->north;
+      waypoint.east = around->east;
+      last_.next_gate_bearing = bearing_to(waypoint, *pose_);
+    } else {
+      last_.next_gate_bearing = bearing_to(map_.gates[last_.gate_index], *pose_);
+    }
+  }
+  return last_;
+}
 
 bool RacePlanner::valid(const GateBox& b) const {
   const double W = params_.image_width, H = params_.image_height;
@@ -120,7 +213,27 @@ TargetDecision RacePlanner::on_window(int64_t t_ns, std::span<const GateBox> box
   if (last_.finished) {
     last_.state = TargetState::Searching;
     last_.target.reset();
-    return last_;
+    return with_bearing();
+  }
+  if (map_passed_) {  // through the mapped gate: passed now, whether it is still in view or not
+    map_passed_ = false;
+    ++counters_.map_passages;
+    pass_gate();
+    candidate_.reset();
+    candidate_hits_ = 0;
+    last_.state = TargetState::Passed;
+    last_.target.reset();
+    return with_bearing();
+  }
+
+  if (detour()) {  // around the frame of the gate just passed first: no target until clear
+    ++counters_.detour_windows;
+    target_.reset();
+    candidate_.reset();
+    candidate_hits_ = 0;
+    last_.state = TargetState::Searching;
+    last_.target.reset();
+    return with_bearing();
   }
 
   if (target_) {
@@ -130,27 +243,32 @@ TargetDecision RacePlanner::on_window(int64_t t_ns, std::span<const GateBox> box
       last_seen_ns_ = t_ns;
       last_.state = TargetState::Tracking;
       last_.target = target_;
-      return last_;
+      return with_bearing();
     }
     const double age = static_cast<double>(t_ns - last_seen_ns_) * 1e-9;
     if (age <= (target_close_ ? params_.hold_s : params_.lost_s)) {
       last_.state = TargetState::Holding;
       last_.target = target_;
       last_.age_s = age;
-      return last_;
+      return with_bearing();
     }
     if (target_close_) {
       pass_gate();
       last_.state = TargetState::Passed;
       last_.target.reset();
-      return last_;
+      return with_bearing();
     }
     ++counters_.drops;
     target_.reset();
   }
 
+  if (has_map()) {  // only where the map puts the next gate (nowhere before the first pose)
+    const size_t before = ok.size();
+    std::erase_if(ok, [this](const GateBox& b) { return !pose_ || !where_map_expects(b); });
+    counters_.map_rejected_boxes += before - ok.size();
+  }
   acquire(ok, t_ns);
-  return last_;
+  return with_bearing();
 }
 
 void RacePlanner::acquire(std::span<const GateBox> boxes, int64_t t_ns) {

@@ -1,5 +1,7 @@
 #include "evrace/planner/target_message.hpp"
 
+#include <limits>
+
 #include "evrace/core/time_msg.hpp"
 
 namespace evrace::planner {
@@ -64,6 +66,8 @@ void fill_target_gate(const TargetDecision& d, const PlannerParams& params,
   out.gate_visible(d.state == TargetState::Tracking);
   out.detection_count(d.detection_count);
   out.age_s(static_cast<float>(d.age_s));
+  out.next_gate_bearing(d.next_gate_bearing ? static_cast<float>(*d.next_gate_bearing)
+                                            : std::numeric_limits<float>::quiet_NaN());
   vision_msgs::msg::BoundingBox2D box;
   out.score(0.0F);
   if (d.target && (d.state == TargetState::Tracking || d.state == TargetState::Holding)) {

@@ -4,9 +4,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <numbers>
+#include <random>
 #include <stdexcept>
 
 #include "evrace/flightsim/flight_camera.hpp"
+#include "evrace/flightsim/px4_emulator.hpp"
 #include "evrace/race/race_capture.hpp"
 #include "evrace/race/race_stack.hpp"
 
@@ -52,7 +55,28 @@ StackConfig race_stack_config(const RaceConfig& config) {
   s.control.image_height = height;
   s.link = config.link;
   s.land_after_finish = config.land_after_finish;
+  s.planner.camera_hfov_deg = config.camera.camera.hfov_deg;
+  s.planner.camera_vfov_deg = config.camera.camera.vfov_deg;
+  if (!config.track.gates.empty()) s.planner.gate_frame_m = config.track.gates.front().frame_m;
+  if (config.gate_map) s.gate_map = track_gate_map(config.track, config.map_noise_m, config.map_noise_seed);
   return s;
+}
+
+planner::GateMap track_gate_map(const flightsim::Track& track, double noise_m, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  planner::GateMap map;
+  for (const sim::Gate& gate : track.gates) {
+    const Eigen::Vector3d ned = flightsim::enu_to_ned(gate.centre);
+    planner::MappedGate m;
+    m.north = ned.x() + noise_m * normal(rng);
+    m.east = ned.y() + noise_m * normal(rng);
+    m.down = ned.z() + noise_m * normal(rng);
+    m.yaw = planner::wrap_angle(flightsim::enu_yaw_to_ned(gate.yaw) + 0.2 * noise_m * normal(rng));
+    m.inner_m = gate.inner_m;
+    map.gates.push_back(m);
+  }
+  return map;
 }
 
 RaceConfig::RaceConfig() : track(flightsim::paper_track()), camera(flightsim::flight_camera_config()) {}

@@ -27,3 +27,6 @@ int32 gate_id
 uint8 state
 # Seconds since the chosen gate was last detected (0 while TRACKING).
 float32 age_s
+# With a gate map (beyond the paper): the next gate's bearing from the heading [rad], positive to
+# the right, or of a waypoint around the gate just passed when its frame is in the way; NaN without a map.
+float32 next_gate_bearing

@@ -34,6 +34,8 @@ struct ControlParams {
   double search_after_s = 1.0;     // [s] no target this long: search
   double search_speed = 0.3;       // [m/s] forward while searching
   double search_yaw_rate = 0.75;   // [rad/s] while searching (positive = counter-clockwise, FLU)
+  double k_search_yaw = 1.5;       // [rad/s per rad] with a map's bearing (on_search_bearing):
+                                   // search toward it, up to |search_yaw_rate|; 0 = ignore it
   double land_after_s = 10.0;      // [s] no target this long: land
   double stale_after_s = 0.25;     // [s] no detection message this long: hover
   uint32_t image_width = 240;      // [px] the sensor (I_cx = width / 2)
@@ -69,6 +71,9 @@ class ImageBasedController {
   // The planner's target gate of the detections at t_ns: its box centre in sensor pixels.
   // Returns false (and counts it) when rejected.
   bool on_target(int64_t t_ns, double centre_x, double centre_y);
+  // The planner's map puts the next gate bearing_rad right of the heading (beyond the paper):
+  // searching turns toward it. Returns false (and counts it) for a non-finite value.
+  bool on_search_bearing(int64_t t_ns, double bearing_rad);
   // The planner says the target gate is behind: search for the next one until a target comes.
   void on_gate_passed(int64_t t_ns);
   // The detector's liveliness was lost or a deadline missed: hover until detections come again.
@@ -92,6 +97,7 @@ class ImageBasedController {
   bool lost_ = false;
   bool landing_ = false;
   bool passed_ = false;  // a gate passed, no target since
+  std::optional<double> search_bearing_;
   std::optional<Setpoint> last_;
   ControlCounters counters_;
 };

@@ -90,4 +90,10 @@ struct VehicleStatus {
   bool landed = true;  // from vehicle_land_detected in PX4; kept here for the emulator's users
 };
 
+// Heading of an FRD->NED attitude quaternion (w, x, y, z) [rad from north, clockwise].
+inline double yaw_of(const std::array<float, 4>& q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+}
+
 }  // namespace evrace::core::px4

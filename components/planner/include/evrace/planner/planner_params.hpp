@@ -19,6 +19,7 @@ namespace evrace::planner {
 struct PlannerNodeParams {
   PlannerParams planner;
   double status_rate_hz = 5.0;  // RaceStatus at this rate besides every change
+  std::string gate_map;         // a gate map file (gate_map.hpp); "" = the paper's reactive planner
   PlannerNodeParams() { planner.hold_s = 1.2; }  // 1.2 m from losing sight to the gate at 1 m/s
 };
 

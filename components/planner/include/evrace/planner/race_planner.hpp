@@ -17,11 +17,27 @@
 //     ends after gate_count gates, the race after laps laps;
 //   - bad boxes (non-finite, sizes <= 0 or larger than twice the image, centres outside the
 //     image, scores outside [0, 1]) are rejected and counted, never chosen.
+// With a gate map and the drone's pose (set_map, on_pose; beyond the paper, gate_map.hpp):
+//   - a new target is taken only among boxes whose bearing agrees with the map's bearing of the
+//     next gate (within map_bearing_tol_deg plus the angle map_radius_m subtends at the gate's
+//     distance) and whose height fits the map's distance (map_size_ratio), so that a gate just
+//     passed, seen again from behind, or a later gate in view is not flown to; a tracked target
+//     is still followed by the image alone;
+//   - the gate is passed when the pose crosses its mapped plane, moved map_passage_after_m
+//     along the normal (clear of the frame), inside the opening widened by map_passage_margin_m:
+//     at once, not a hold later; the hold stays as the fallback;
+//   - when the next gate lies back through the plane of the gate just passed and the straight
+//     way to it would meet that gate's frame (a turn of more than 90 deg), the planner first
+//     steers around the frame (a waypoint map_detour_clearance_m beyond it), with no target;
+//   - every decision carries the map's bearing of the next gate (or of that waypoint), which
+//     the controller turns toward while searching.
 
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <string_view>
+
+#include "evrace/planner/gate_map.hpp"
 
 namespace evrace::planner {
 
@@ -38,6 +54,16 @@ struct PlannerParams {
   uint32_t laps = 1;                  // laps in the race (>= 1)
   uint32_t image_width = 240;         // [px]
   uint32_t image_height = 180;        // [px]
+  // Used only with a gate map:
+  double camera_hfov_deg = 60.0;      // [deg] horizontal field of view (forward-looking camera)
+  double camera_vfov_deg = 50.0;      // [deg] vertical field of view
+  double gate_frame_m = 0.2;          // [m] width of a gate's frame bars (its box is the frame's)
+  double map_size_ratio = 1.6;        // box height within this factor of the map's prediction
+  double map_bearing_tol_deg = 5.0;   // [deg] a box this far from the map's bearing may be the gate
+  double map_radius_m = 0.5;          // [m] plus the angle this subtends at the gate's distance
+  double map_passage_margin_m = 0.75;  // [m] crossing the mapped plane this far outside the opening
+  double map_passage_after_m = 0.5;   // [m] passed once this far through (clear of the frame)
+  double map_detour_clearance_m = 0.6;  // [m] between the drone's path and a passed gate's frame
 };
 
 // Throws std::invalid_argument naming the field and value.
@@ -62,6 +88,7 @@ struct TargetDecision {
   uint32_t lap = 0;               // current lap, 0-based
   uint32_t gates_passed = 0;      // over the race
   bool finished = false;          // every lap flown
+  std::optional<double> next_gate_bearing;  // [rad] the map's, right positive (with a map and a pose)
 };
 
 struct PlannerCounters {
@@ -71,6 +98,9 @@ struct PlannerCounters {
   uint64_t acquisitions = 0;      // a new target chosen (largest box)
   uint64_t passages = 0;
   uint64_t drops = 0;             // far targets lost
+  uint64_t map_rejected_boxes = 0;  // boxes not where the map puts the next gate (acquisition)
+  uint64_t map_passages = 0;        // passages by crossing the mapped gate
+  uint64_t detour_windows = 0;      // windows spent steering around a passed gate's frame
 };
 
 class RacePlanner {
@@ -80,6 +110,12 @@ class RacePlanner {
   // One window's detections at t_ns (the window's last event). A t_ns before the previous
   // window's is rejected (counted) and answered with the previous decision.
   TargetDecision on_window(int64_t t_ns, std::span<const GateBox> boxes);
+
+  // The gate map of the track (gate_count must equal its size); throws std::invalid_argument.
+  void set_map(GateMap map);
+  // The drone's latest pose (PX4's odometry), in the map's frame. Without a map: ignored.
+  void on_pose(const MapPose& pose);
+  bool has_map() const { return !map_.gates.empty(); }
 
   const TargetDecision& last() const { return last_; }
   const PlannerCounters& counters() const { return counters_; }
@@ -91,6 +127,9 @@ class RacePlanner {
   std::optional<GateBox> associated(std::span<const GateBox> boxes, const GateBox& to) const;
   void acquire(std::span<const GateBox> boxes, int64_t t_ns);
   void pass_gate();
+  bool where_map_expects(const GateBox& box) const;
+  std::optional<MapPose> detour() const;  // the waypoint around the passed gate, when in the way
+  const TargetDecision& with_bearing();  // last_, with the map's bearing of the next gate
 
   PlannerParams params_;
   std::optional<GateBox> target_;
@@ -102,6 +141,9 @@ class RacePlanner {
   int64_t last_t_ns_ = 0;
   TargetDecision last_;
   PlannerCounters counters_;
+  GateMap map_;
+  std::optional<MapPose> pose_;
+  bool map_passed_ = false;  // the pose crossed the next gate since the last window
 };
 
 double iou(const GateBox& a, const GateBox& b);

@@ -44,6 +44,12 @@ struct RaceConfig {
   // distance from losing sight of it to being through it, the paper's "last second" at 1 m/s
   // and ~1 m), then reports it passed and the controller searches for the next one.
   double hold_distance_m = 1.2;
+  // Map-aided planning (beyond the paper; planner/gate_map.hpp): the planner is given the
+  // track's gates, each moved by Gaussian noise of map_noise_m per axis (and its yaw by
+  // 0.2 rad per metre of that), from map_noise_seed.
+  bool gate_map = false;
+  double map_noise_m = 0.0;
+  uint64_t map_noise_seed = 1;
   flightsim::VelocityLoopParams vehicle;
   flightsim::Px4EmulatorParams px4;
   flightsim::RefereeParams referee;  // laps is taken from `laps`
@@ -118,6 +124,8 @@ class RaceCapture;  // race_capture.hpp: the stack's inputs and outputs, e.g. in
 // and hold_s = hold_distance_m / v_long; the law with the camera's image. (A capture's replay
 // needs the same.)
 StackConfig race_stack_config(const RaceConfig& config);
+// The track's gates as a planner's map (PX4 NED), with the noise described at RaceConfig.
+planner::GateMap track_gate_map(const flightsim::Track& track, double noise_m = 0.0, uint64_t seed = 1);
 
 // Throws std::invalid_argument for a bad configuration (naming the field).
 RaceResult run_race(const RaceConfig& config, GateSource& gates, const RaceProgress& progress = {},

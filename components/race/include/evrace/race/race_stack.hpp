@@ -5,6 +5,7 @@
 // through exactly the code that made it.
 //   on_detections: one window's boxes, delivered at t_ns -> planner -> law inputs
 //   tick:          PX4's latest odometry and status -> law setpoint -> link outputs (/fmu/in/*)
+//                  (and, with a gate map, the odometry -> the planner's pose)
 
 #include <cstdint>
 #include <span>
@@ -22,6 +23,7 @@ struct StackConfig {
   controller::ControlParams control;
   controller::OffboardLinkParams link;
   bool land_after_finish = false;  // land once the planner believes every lap flown
+  planner::GateMap gate_map;       // empty: the paper's reactive planner; else map-aided
 };
 
 class RaceStack {
