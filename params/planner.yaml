@@ -44,3 +44,5 @@ planner:
                                 # (clear of its frame); range 0..100
     map_detour_clearance_m: 0.6  # [m] with a map: clearance kept from the frame of a gate just
                                  # passed; range 0..10
+    map_hold_pass_radius_m: 2.0  # [m] with a map: a hold that runs out farther than this from the
+                                 # gate is no passage; range 0..100

@@ -76,10 +76,10 @@ void run_control(const ControlOptions& o) {
   const core::StatsSnapshot total = node.total_latency();
   fmt::print("evrace control: {} ticks, {} targets ({} rejected), {} odometry ({} rejected), {} "
              "status, {} commands sent, {} acks ({} not accepted), publish failures {}, planner "
-             "lost {}; ended {}\n",
+             "lost {}, target deadlines missed {}; ended {}\n",
              c.ticks, c.targets, c.rejected_targets, c.odometry, c.rejected_odometry, c.status,
              c.commands_sent, c.acks, c.denied_acks, c.publish_failures, c.liveliness_lost,
-             controller::phase_name(c.phase));
+             c.deadline_missed, controller::phase_name(c.phase));
   if (total.window_count > 0) {
     fmt::print("  event->setpoint latency over {} targets: p50 {:.2f} ms, p99 {:.2f} ms, max {:.2f} ms\n",
                total.window_count, total.latency_p50_ms, total.latency_p99_ms, total.latency_max_ms);

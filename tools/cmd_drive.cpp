@@ -55,7 +55,7 @@ std::vector<std::string> to_overrides(const DriveOptions& o) {
     if (o.source.empty()) out.push_back("source:=file");
     out.push_back("file:=" + driver::yaml_quote(o.file));
   }
-  if (o.bag_topic_set) out.push_back("bag_topic:=" + driver::yaml_quote(o.bag_topic));
+  if (o.bag_topic_set) out.push_back("bag.topic:=" + driver::yaml_quote(o.bag_topic));
   if (o.rate > 0) {
     out.push_back("mode:=rate");
     out.push_back(fmt::format("rate:={}", o.rate));
@@ -73,7 +73,8 @@ std::vector<std::string> to_overrides(const DriveOptions& o) {
 }
 
 void run_drive(const DriveOptions& o) {
-  recorder::register_bag_source();  // before loading: the loader accepts only available sources
+  // Before loading: the loader accepts only available sources, and reads their sections.
+  recorder::register_bag_source();
   sim::register_sim_source();
   const std::string params_file = params_file_or_default(o.params_file, "driver");
   const driver::DriverParams params = driver::load_driver_params(params_file, to_overrides(o));

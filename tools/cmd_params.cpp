@@ -16,9 +16,11 @@
 #include "evrace/driver/driver_params.hpp"
 #include "evrace/flightsim/flightsim_params.hpp"
 #include "evrace/planner/planner_params.hpp"
+#include "evrace/recorder/bag_source.hpp"
 #include "evrace/recorder/player.hpp"
 #include "evrace/recorder/recorder_params.hpp"
 #include "evrace/sim/sim_params.hpp"
+#include "evrace/sim/sim_source.hpp"
 
 namespace evrace::tools {
 
@@ -40,12 +42,20 @@ const std::map<std::string, Generators>& nodes() {
       {"detector", generators(detector::detector_param_table())},
       {"planner", generators(planner::planner_param_table())},
       {"flightsim", generators(flightsim::flightsim_param_table())},
-      {"driver", generators(driver::driver_param_table())},
+      // The driver's own table plus the sections of the sources registered (register_sources).
+      {"driver", {[] { return driver::driver_params_yaml(); },
+                  [] { return driver::driver_params_markdown(); }}},
       {"recorder", generators(recorder::recorder_param_table())},
       {"player", generators(recorder::player_param_table())},
       {"sim", generators(sim::sim_param_table())},
   };
   return all;
+}
+
+// The sources `evrace drive` registers: their params sections belong in the driver's file.
+void register_sources() {
+  recorder::register_bag_source();
+  sim::register_sim_source();
 }
 
 }  // namespace
@@ -63,6 +73,7 @@ void register_params(CLI::App& app) {
     const auto it = nodes().find(*node);
     if (it == nodes().end())
       throw std::runtime_error(fmt::format("no parameter table for node '{}'", *node));
+    register_sources();
     fmt::print("{}", *markdown ? it->second.markdown() : it->second.yaml());
   });
 }

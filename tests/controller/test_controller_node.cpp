@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -93,6 +94,110 @@ bool eventually(Pred pred, std::chrono::milliseconds timeout = 10s) {
   return pred();
 }
 
+// PX4's status and odometry every 20 ms from a thread, from what the test sets in `state`.
+struct ScriptedFlight {
+  struct State {
+    std::atomic<float> down{0.0F}, yaw{0.0F};
+    std::atomic<uint8_t> nav{px4::kNavStatePosctl}, arming{px4::kArmingStateDisarmed};
+  };
+  explicit ScriptedFlight(FakePx4& px4)
+      : stream_([this, &px4] {
+          while (!stop_) {
+            px4.send_status(state.nav, state.arming);
+            px4.send_odometry(state.down, state.yaw);
+            std::this_thread::sleep_for(20ms);
+          }
+        }) {}
+  ~ScriptedFlight() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (stream_.joinable()) stream_.join();
+  }
+  // Accepts offboard and arming once asked, then reports the vehicle above the take-off height.
+  bool to_racing(const ControllerNode& node, FakePx4& px4) {
+    const bool asked = eventually([&] {
+      std::lock_guard lock(px4.mutex);
+      return px4.commands.size() >= 2;
+    });
+    state.nav = px4::kNavStateOffboard;
+    state.arming = px4::kArmingStateArmed;
+    if (!asked || !eventually([&] { return node.counters().phase == FlightPhase::Takeoff; })) return false;
+    state.down = -1.5F;
+    return eventually([&] { return node.counters().phase == FlightPhase::Racing; });
+  }
+
+  State state;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread stream_;  // last: started once the rest exists
+};
+
+evrace_msgs::msg::TargetGate tracking_target(double centre_x) {
+  evrace_msgs::msg::TargetGate t;
+  t.header().stamp(core::to_time_msg(core::now_ns()));
+  t.state(evrace_msgs::msg::TargetGate_Constants::STATE_TRACKING);
+  t.gate_visible(true);
+  t.bbox().center().position().x(centre_x);  // I_cx = 120
+  t.bbox().center().position().y(90);
+  t.bbox().size_x(40);
+  t.bbox().size_y(40);
+  t.next_gate_bearing(std::numeric_limits<float>::quiet_NaN());
+  return t;
+}
+
+TEST(ControllerNode, GivenTargetsStop_WhenTheTopicsDeadlinePasses_ThenHoverBeforeTheLawsOwnTimer) {
+  ControllerNodeParams params;
+  params.offboard.preflight_s = 0.3;
+  params.offboard.takeoff_height_m = 1.0;
+  params.law.stale_after_s = 30.0;   // the law's own staleness timer: far off
+  params.law.search_after_s = 30.0;  // and no search: the target stays "recent" for the law
+  params.law.land_after_s = 60.0;
+  ControllerNode node(params, participant("controller"));
+  FakePx4 px4;
+  core::Participant planner(participant("planner"));
+  core::Publisher<evrace_msgs::msg::TargetGatePubSubType> target_pub(planner, "/planner/target");
+  node.start();
+  ASSERT_TRUE(px4.heartbeat_sub.wait_for_matched(1, 10s));
+  ASSERT_TRUE(target_pub.wait_for_matched(1, 10s)) << "the deadline QoS of writer and reader must match";
+  ScriptedFlight flight(px4);
+  ASSERT_TRUE(flight.to_racing(node, px4));
+  auto forward = [&] {
+    std::lock_guard lock(px4.mutex);
+    return px4.setpoints.back().velocity()[0];
+  };
+  ASSERT_TRUE(eventually([&] {
+    target_pub.publish(tracking_target(120));
+    return forward() > 0.5F;
+  }));
+  EXPECT_EQ(node.counters().deadline_missed, 0u);
+  // The planner stays matched (no liveliness loss) but sends nothing: the 250 ms deadline of
+  // /planner/target (params/qos) passes, and the law hovers long before stale_after_s.
+  const int64_t silent_from = core::monotonic_ns();
+  ASSERT_TRUE(eventually([&] { return node.counters().deadline_missed > 0 && forward() < 0.05F; }, 5s));
+  EXPECT_LT(core::monotonic_ns() - silent_from, 5'000'000'000);
+  EXPECT_EQ(node.counters().liveliness_lost, 0u);
+  // Targets again: flying again.
+  ASSERT_TRUE(eventually([&] {
+    target_pub.publish(tracking_target(120));
+    return forward() > 0.5F;
+  }));
+  flight.stop();
+  node.stop();
+}
+
+TEST(ControllerNode, GivenAWriterWithoutADeadline_WhenItOffersTargets_ThenTheQosDoesNotMatch) {
+  ControllerNode node(ControllerNodeParams{}, participant("controller"));
+  core::Participant planner(participant("planner"));
+  // The plain ROS default profile (no deadline, i.e. infinite), as a ROS 2 node would offer.
+  core::Publisher<evrace_msgs::msg::TargetGatePubSubType> plain(
+      planner, "/planner/target", core::profiles::default_writer, core::QosLookup::fallback_only);
+  node.start();
+  EXPECT_TRUE(eventually([&] { return node.target_incompatible_qos() > 0; }));
+  EXPECT_EQ(plain.matched(), 0);
+  node.stop();
+}
+
 TEST(ControllerNode, GivenAScriptedPx4_WhenRacing_ThenHeartbeatCommandsAndNedSetpointsAsPx4Expects) {
   ControllerNodeParams params;
   params.offboard.preflight_s = 0.3;
@@ -115,16 +220,8 @@ TEST(ControllerNode, GivenAScriptedPx4_WhenRacing_ThenHeartbeatCommandsAndNedSet
   ASSERT_TRUE(px4.odometry.wait_for_matched(1, 10s));
 
   // PX4 reports position control, disarmed, on the ground; its odometry streams from here on.
-  std::atomic<float> down{0.0F}, yaw{0.0F};
-  std::atomic<uint8_t> nav{px4::kNavStatePosctl}, arming{px4::kArmingStateDisarmed};
-  std::atomic<bool> stop{false};
-  std::thread stream([&] {
-    while (!stop) {
-      px4.send_status(nav, arming);
-      px4.send_odometry(down, yaw);
-      std::this_thread::sleep_for(20ms);
-    }
-  });
+  ScriptedFlight flight(px4);
+  auto& [down, yaw, nav, arming] = flight.state;
 
   // Offboard and arm requests, after a heartbeat stream of preflight_s.
   ASSERT_TRUE(eventually([&] {
@@ -158,17 +255,7 @@ TEST(ControllerNode, GivenAScriptedPx4_WhenRacing_ThenHeartbeatCommandsAndNedSet
   ASSERT_TRUE(eventually([&] { return node.counters().phase == FlightPhase::Racing; }));
 
   // A gate right of the image centre, heading north: forward = north, "go right" = east.
-  auto send_target = [&] {
-    evrace_msgs::msg::TargetGate t;
-    t.header().stamp(core::to_time_msg(core::now_ns()));
-    t.state(evrace_msgs::msg::TargetGate_Constants::STATE_TRACKING);
-    t.gate_visible(true);
-    t.bbox().center().position().x(200);  // I_cx = 120
-    t.bbox().center().position().y(90);
-    t.bbox().size_x(40);
-    t.bbox().size_y(40);
-    return target_pub.publish(t);
-  };
+  auto send_target = [&] { return target_pub.publish(tracking_target(200)); };
   auto last_setpoint = [&] {
     std::lock_guard lock(px4.mutex);
     return px4.setpoints.back();
@@ -195,8 +282,7 @@ TEST(ControllerNode, GivenAScriptedPx4_WhenRacing_ThenHeartbeatCommandsAndNedSet
     EXPECT_LT(twists.back().twist().linear().y(), -0.2);  // FLU right
     EXPECT_EQ(twists.back().header().frame_id(), "base_link");
   }
-  stop = true;
-  stream.join();
+  flight.stop();
   node.stop();
   const ControllerNodeCounters c = node.counters();
   EXPECT_GT(c.targets, 0u);

@@ -29,13 +29,18 @@ std::string error_of(const std::string& body) {
   return "";
 }
 
-TEST(DriverParams, GivenTheShippedParamsFile_WhenLoaded_ThenItEqualsTheStructDefaults) {
-  const DriverParams loaded =
-      load_driver_params(std::string(EVRACE_SOURCE_DIR) + "/params/driver.yaml", {});
+// The driver's own part of params/driver.yaml: what `evrace params driver` writes with no source
+// registered (test_driver links no source; tests/tools checks the shipped file with bag and sim).
+core::ParamFile generated_file() {
+  return core::ParamFile::from_string(driver_params_yaml(), "driver", "generated.yaml");
+}
+
+TEST(DriverParams, GivenTheGeneratedParamsFile_WhenLoaded_ThenItEqualsTheStructDefaults) {
+  core::ParamFile file = generated_file();
+  const DriverParams loaded = load_driver_params(file);
   const DriverParams defaults;
   EXPECT_EQ(loaded.source, defaults.source);
   EXPECT_EQ(loaded.file, defaults.file);
-  EXPECT_EQ(loaded.bag_topic, defaults.bag_topic);
   EXPECT_EQ(loaded.mode, defaults.mode);
   EXPECT_EQ(loaded.period_us, defaults.period_us);
   EXPECT_EQ(loaded.events_per_packet, defaults.events_per_packet);
@@ -45,6 +50,18 @@ TEST(DriverParams, GivenTheShippedParamsFile_WhenLoaded_ThenItEqualsTheStructDef
   EXPECT_EQ(loaded.loop, defaults.loop);
   EXPECT_DOUBLE_EQ(loaded.synthetic.rate_eps, defaults.synthetic.rate_eps);
   EXPECT_EQ(loaded.synthetic.seed, defaults.synthetic.seed);
+  EXPECT_TRUE(loaded.source_sections.empty());
+}
+
+TEST(DriverParams, GivenTheShippedParamsFile_WhenItsSourcesAreNotRegistered_ThenTheErrorSaysSo) {
+  try {
+    load_driver_params(std::string(EVRACE_SOURCE_DIR) + "/params/driver.yaml", {});
+    FAIL() << "loaded bag.* and sim.* keys with neither source registered";
+  } catch (const core::ParamError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'bag.topic'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'bag' is not a registered event source"), std::string::npos) << what;
+  }
 }
 
 TEST(DriverParams, GivenValidValues_WhenLoaded_ThenTheyReachTheLoopConfig) {
@@ -93,9 +110,9 @@ TEST(DriverParams, GivenConflictingCombinations_WhenLoaded_ThenTheErrorExplains)
 }
 
 TEST(DriverParams, GivenCliOverrides_WhenLoaded_ThenTheyWinOverTheFile) {
-  const DriverParams p = load_driver_params(
-      std::string(EVRACE_SOURCE_DIR) + "/params/driver.yaml",
-      {"source:=file", "file:=" + yaml_quote("/tmp/a b \"c\".dat"), "mode:=afap"});
+  core::ParamFile file = generated_file();
+  file.apply_overrides({"source:=file", "file:=" + yaml_quote("/tmp/a b \"c\".dat"), "mode:=afap"});
+  const DriverParams p = load_driver_params(file);
   EXPECT_EQ(p.source, "file");
   EXPECT_EQ(p.file, "/tmp/a b \"c\".dat");
   EXPECT_EQ(p.mode, "afap");

@@ -172,6 +172,29 @@ TEST(MapAidedPlanner, PassedOnCrossingTheMappedGateNotAHoldLater) {
   EXPECT_GT(*d.next_gate_bearing, 1.4);
 }
 
+TEST(MapAidedPlanner, AHoldRunningOutFarFromTheMappedGateIsNoPassage) {
+  // On the floor 5 m before gate 0, a close false box (it fits the map's bearing and, for the
+  // detector's sizes, nearly its height) is taken, then vanishes: no gate is passed.
+  PlannerParams params;
+  params.gate_count = 2;
+  params.map_size_ratio = 3;  // let the false box through the size check
+  RacePlanner p(params);
+  GateMap map;
+  map.gates = {gate_at(5, 0, 0), gate_at(5, 5, kPi / 2)};
+  p.set_map(map);
+  p.on_pose(pose_at(0, 0));
+  int64_t t = 0;
+  TargetDecision d;
+  const std::vector<GateBox> close_false = {{120, 90, 150, 150, 0.6}};
+  for (int i = 0; i < 3; ++i, t += 30 * kMs) d = p.on_window(t, close_false);
+  ASSERT_EQ(d.state, TargetState::Tracking);
+  for (int i = 0; i < 60; ++i, t += 30 * kMs) d = p.on_window(t, {});  // 1.8 s: past the 1 s hold
+  EXPECT_EQ(d.gates_passed, 0u);
+  EXPECT_EQ(d.gate_index, 0u);
+  EXPECT_EQ(p.counters().map_refused_passages, 1u);
+  EXPECT_EQ(p.counters().passages, 0u);
+}
+
 TEST(MapAidedPlanner, AJumpOfThePoseIsNotAPassage) {
   RacePlanner p = mapped_planner();
   p.on_pose(pose_at(0, 0));

@@ -2,6 +2,7 @@
 // drive does) and driven through make_source() and DriverLoop, without DDS.
 #include <gtest/gtest.h>
 
+#include <any>
 #include <atomic>
 #include <filesystem>
 #include <memory>
@@ -37,7 +38,8 @@ class BagDriveSourceTest : public ::testing::Test {
 
 TEST_F(BagDriveSourceTest, GivenTheRealRos2Bag_WhenDrivenThroughMakeSource_ThenAllItsEventsArePacketized) {
   const driver::DriverParams p = params({});
-  EXPECT_EQ(p.bag_topic, "/event_camera/events");
+  EXPECT_EQ(std::any_cast<const BagSourceParams&>(p.source_sections.at("bag")).topic,
+            "/event_camera/events");
   const std::unique_ptr<driver::EventSource> source = driver::make_source(p);
   EXPECT_TRUE(source->resolution().known());
 
@@ -61,7 +63,7 @@ TEST_F(BagDriveSourceTest, GivenTheRealRos2Bag_WhenDrivenThroughMakeSource_ThenA
 }
 
 TEST_F(BagDriveSourceTest, GivenAnEmptyBagTopic_WhenMade_ThenTheFirstEventTopicIsPlayed) {
-  const std::unique_ptr<driver::EventSource> source = driver::make_source(params({"bag_topic:=\"\""}));
+  const std::unique_ptr<driver::EventSource> source = driver::make_source(params({"bag.topic:=\"\""}));
   const auto* bag = dynamic_cast<const BagSource*>(source.get());
   ASSERT_NE(bag, nullptr);
   EXPECT_EQ(bag->topic(), "/event_camera/events");
@@ -69,10 +71,44 @@ TEST_F(BagDriveSourceTest, GivenAnEmptyBagTopic_WhenMade_ThenTheFirstEventTopicI
 
 TEST_F(BagDriveSourceTest, GivenABagTopicNotInTheBag_WhenMade_ThenBagErrorNamesTheTopic) {
   try {
-    driver::make_source(params({"bag_topic:=/nope/events"}));
+    driver::make_source(params({"bag.topic:=/nope/events"}));
     FAIL() << "made a source for a missing topic";
   } catch (const bag::BagError& e) {
     EXPECT_NE(std::string(e.what()).find("/nope/events"), std::string::npos) << e.what();
+  }
+}
+
+// bag.topic is the bag source's key (its registered section), checked when the params load.
+class BagSourceParamsTest : public ::testing::Test {
+ protected:
+  void SetUp() override { register_bag_source(); }
+  void TearDown() override { driver::unregister_source("bag"); }
+};
+
+TEST_F(BagSourceParamsTest, GivenABagTopicWithoutLeadingSlash_WhenLoaded_ThenParamErrorNamesKeyAndValue) {
+  try {
+    driver::load_driver_params("", {"bag.topic:=event_camera/events"});
+    FAIL() << "accepted a topic without a leading /";
+  } catch (const core::ParamError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("(no parameter file)"), std::string::npos) << what;
+    EXPECT_NE(what.find("bag.topic = 'event_camera/events'"), std::string::npos) << what;
+  }
+}
+
+TEST_F(BagSourceParamsTest, GivenABagTopicWithAnotherSource_WhenLoaded_ThenItIsAcceptedAndKept) {
+  const driver::DriverParams p = driver::load_driver_params("", {"bag.topic:=/cam/events"});
+  EXPECT_EQ(p.source, "synthetic");
+  EXPECT_EQ(std::any_cast<const BagSourceParams&>(p.source_sections.at("bag")).topic, "/cam/events");
+}
+
+TEST_F(BagSourceParamsTest, GivenTheOldBagTopicKey_WhenLoaded_ThenItIsAnUnknownParameter) {
+  try {
+    driver::load_driver_params("", {"bag_topic:=/cam/events"});
+    FAIL() << "accepted bag_topic";
+  } catch (const core::ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown parameter 'bag_topic'"), std::string::npos)
+        << e.what();
   }
 }
 

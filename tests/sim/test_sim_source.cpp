@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <any>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "evrace/core/params.hpp"
@@ -75,18 +77,62 @@ TEST(SimSource, GivenChunkObserverWhenStreamedThenItSeesTheSimulatorsEventsAndBo
   EXPECT_EQ(ends.back(), 100'000'000);
 }
 
-TEST(SimSource, GivenDriverParamsWhenRegisteredThenMakeSourceBuildsTheSimulator) {
-  register_sim_source();
+// Registers "sim" as `evrace drive` does, and removes it again after the test.
+class SimDriveSourceTest : public ::testing::Test {
+ protected:
+  void SetUp() override { register_sim_source(); }
+  void TearDown() override { driver::unregister_source("sim"); }
+};
+
+const SimSourceParams& sim_section(const driver::DriverParams& p) {
+  return std::any_cast<const SimSourceParams&>(p.source_sections.at("sim"));
+}
+
+TEST_F(SimDriveSourceTest, GivenDriverParamsWhenRegisteredThenMakeSourceBuildsTheSimulator) {
   const driver::DriverParams p =
       driver::load_driver_params("", {"source:=sim", "sim.duration_s:=0.02", "sim.seed:=9"});
-  EXPECT_EQ(p.sim.seed, 9);
+  EXPECT_EQ(sim_section(p).seed, 9);
+  EXPECT_DOUBLE_EQ(sim_section(p).duration_s, 0.02);
   auto source = driver::make_source(p);
   EXPECT_NE(source->name().find("seed 9"), std::string::npos) << source->name();
+  EXPECT_NE(source->name().find("0.02 s per pass"), std::string::npos) << source->name();
   std::vector<events::Event> chunk;
   EXPECT_TRUE(source->read(chunk, 100000));
-  EXPECT_THROW(driver::load_driver_params("", {"source:=sim", "sim.duration_s:=-1"}),
-               core::ParamError);
-  driver::unregister_source("sim");
+}
+
+TEST_F(SimDriveSourceTest, GivenAnOutOfRangeSimKeyWhenLoadedThenTheErrorNamesKeyAndValue) {
+  try {
+    driver::load_driver_params("", {"source:=sim", "sim.duration_s:=-1"});
+    FAIL() << "no error";
+  } catch (const core::ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.duration_s = -1 is out of range"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(SimDriveSourceTest, GivenSimKeysWithAnotherSourceWhenLoadedThenTheyAreAccepted) {
+  const driver::DriverParams p = driver::load_driver_params("", {"sim.seed:=4"});
+  EXPECT_EQ(p.source, "synthetic");
+  EXPECT_EQ(sim_section(p).seed, 4);
+  EXPECT_DOUBLE_EQ(sim_section(p).duration_s, SimSourceParams{}.duration_s);
+}
+
+TEST_F(SimDriveSourceTest, GivenTheDriversDocsThenTheSimSectionIsListed) {
+  const std::string yaml = driver::driver_params_yaml();
+  EXPECT_NE(yaml.find("sim:"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("duration_s: 60.0"), std::string::npos) << yaml;
+  EXPECT_NE(driver::driver_params_markdown().find("| `sim.seed` | `-1` |"), std::string::npos);
+}
+
+TEST(SimSource, GivenSimKeysWhenTheSourceIsNotRegisteredThenTheErrorNamesTheKey) {
+  try {
+    driver::load_driver_params("", {"sim.seed:=4"});
+    FAIL() << "no error";
+  } catch (const core::ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("'sim.seed': 'sim' is not a registered event source"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(SimSource, GivenBadDurationWhenBuiltThenErrorNamesIt) {

@@ -29,7 +29,7 @@ gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 60)
 # The parameter tables against the shipped params/*.yaml and the component READMEs.
 add_executable(test_param_tables test_param_tables.cpp)
 target_link_libraries(test_param_tables PRIVATE evrace_controller evrace_planner_node evrace_flightsim_node evrace_detector
-  evrace_driver evrace_recorder evrace_sim_params evrace_core GTest::gtest_main)
+  evrace_driver evrace_recorder evrace_sim_params evrace_sim_source evrace_core GTest::gtest_main)
 target_compile_definitions(test_param_tables PRIVATE EVRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 evrace_warnings(test_param_tables)
 gtest_discover_tests(test_param_tables DISCOVERY_TIMEOUT 60)

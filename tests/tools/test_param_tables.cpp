@@ -3,6 +3,7 @@
 // the struct defaults through the real loaders, and the loaders validate from the tables.
 #include <gtest/gtest.h>
 
+#include <any>
 #include <fstream>
 #include <functional>
 #include <set>
@@ -19,9 +20,11 @@
 #include "evrace/driver/driver_params.hpp"
 #include "evrace/flightsim/flightsim_params.hpp"
 #include "evrace/planner/planner_params.hpp"
+#include "evrace/recorder/bag_source.hpp"
 #include "evrace/recorder/player.hpp"
 #include "evrace/recorder/recorder_params.hpp"
 #include "evrace/sim/sim_params.hpp"
+#include "evrace/sim/sim_source.hpp"
 
 namespace evrace {
 namespace {
@@ -65,6 +68,46 @@ Node node(const std::string& readme, const core::ParamTable<Config>& table,
           [&table, load] { return round_trip(table, load); }};
 }
 
+// A registered source's section of the loaded driver params against its table's defaults.
+template <typename Section>
+void append_section(std::vector<std::pair<std::string, std::string>>& out,
+                    const core::ParamTable<Section>& table, const driver::DriverParams& loaded,
+                    const std::string& source) {
+  const auto it = loaded.source_sections.find(source);
+  if (it == loaded.source_sections.end()) {
+    out.emplace_back("section " + source, "(missing)");
+    return;
+  }
+  const Section& section = std::any_cast<const Section&>(it->second);
+  for (const core::ParamDoc& d : table.docs()) {
+    out.emplace_back(d.key + " = " + table.value_text(d.key, section), d.key + " = " + d.default_text);
+  }
+}
+
+// The driver's file holds its own table and the sections of the sources `evrace drive` (and
+// `evrace params driver`) registers.
+Node driver_node() {
+  recorder::register_bag_source();
+  sim::register_sim_source();
+  return {"driver", "driver", [] { return driver::driver_params_yaml(); },
+          [] { return driver::driver_params_markdown(); },
+          [] {
+            const auto& table = driver::driver_param_table();
+            core::ParamFile file =
+                core::ParamFile::from_string(driver::driver_params_yaml(), "driver", "generated");
+            const driver::DriverParams loaded = driver::load_driver_params(file);
+            const driver::DriverParams defaults{};
+            std::vector<std::pair<std::string, std::string>> out;
+            for (const core::ParamDoc& d : table.docs()) {
+              out.emplace_back(d.key + " = " + table.value_text(d.key, loaded),
+                               d.key + " = " + table.value_text(d.key, defaults));
+            }
+            append_section(out, recorder::bag_source_param_table(), loaded, "bag");
+            append_section(out, sim::sim_source_param_table(), loaded, "sim");
+            return out;
+          }};
+}
+
 std::vector<Node> nodes() {
   return {
       node<controller::ControllerNodeParams>(
@@ -79,8 +122,7 @@ std::vector<Node> nodes() {
       node<detector::DetectorConfig>(
           "detector", detector::detector_param_table(),
           [](core::ParamFile& f) { return detector::load_detector_config(f); }),
-      node<driver::DriverParams>("driver", driver::driver_param_table(),
-                                 [](core::ParamFile& f) { return driver::load_driver_params(f); }),
+      driver_node(),
       node<recorder::RecorderParams>(
           "recorder", recorder::recorder_param_table(),
           [](core::ParamFile& f) { return recorder::load_recorder_params(f); }),

@@ -136,7 +136,8 @@ Setpoint ImageBasedController::command(int64_t now_ns) const {
     s.yaw_rate = params_.search_yaw_rate;
     if (search_bearing_ && params_.k_search_yaw > 0) {
       // Toward the map's next gate (bearing right positive, yaw rate FLU left positive), still
-      // at search_speed: turning on the spot behind a gate measured worse (frames met later).
+      // at search_speed: turning on the spot behind a gate (forward scaled by cos(bearing))
+      // measured worse at 1 m/s (bench race oracle + map 95 % instead of 100 %: frames).
       s.yaw_rate = -saturate(params_.k_search_yaw * *search_bearing_, std::abs(params_.search_yaw_rate));
     }
     return s;

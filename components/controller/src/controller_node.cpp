@@ -115,10 +115,16 @@ void ControllerNode::start() {
         });
       },
       core::profiles::default_reader);
+  // The /planner/target profile requests a deadline (params/qos): a missed one means stale
+  // detections, and the law hovers until targets come again.
+  core::ReaderHooks hooks;
+  hooks.deadline_missed = [this, guarded](std::uint64_t) {
+    guarded("target deadline", [&] { on_target_deadline_missed(); });
+  };
   target_sub_ = std::make_unique<core::Subscriber<TargetPubSub>>(
       *participant_, t::kTarget,
       [this, guarded](evrace_msgs::msg::TargetGate& msg) { guarded("target", [&] { on_target(msg); }); },
-      core::profiles::default_reader);
+      core::profiles::default_reader, core::QosLookup::topic_then_fallback, std::move(hooks));
   thread_ = std::thread([this] { run(); });
 }
 
@@ -137,6 +143,16 @@ void ControllerNode::stop() {
   odometry_sub_.reset();
 }
 
+void ControllerNode::on_target_deadline_missed() {
+  std::lock_guard lock(mutex_);
+  ++counters_.deadline_missed;
+  // Only while racing on targets: before take-off the camera sees no motion, so no windows.
+  if (!targets_since_deadline_) return;
+  targets_since_deadline_ = false;
+  logger().warn("no /planner/target within its deadline: detections stale, hover");
+  law_.on_detections_lost(core::monotonic_ns());
+}
+
 void ControllerNode::on_target(const evrace_msgs::msg::TargetGate& msg) {
   const int64_t stamp = core::from_time_msg(msg.header().stamp());
   const int64_t received = core::now_ns();
@@ -144,6 +160,7 @@ void ControllerNode::on_target(const evrace_msgs::msg::TargetGate& msg) {
   {
     std::lock_guard lock(mutex_);
     ++counters_.targets;
+    targets_since_deadline_ = true;
     input_latency_.record(received - stamp, 1);
     law_.on_detections(now);
     if (msg.state() == TargetC::STATE_PASSED) law_.on_gate_passed(now);

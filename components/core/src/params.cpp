@@ -393,6 +393,14 @@ void ParamFile::finish() const {
   if (!msg.empty()) throw ParamError(msg);
 }
 
+std::vector<std::string> ParamFile::unread_keys() const {
+  std::vector<std::string> keys;
+  for (const auto& [key, e] : impl_->entries) {
+    if (!e.used && !e.shared) keys.push_back(key);
+  }
+  return keys;
+}
+
 const std::string& ParamFile::node_name() const { return impl_->node; }
 const std::string& ParamFile::source() const { return impl_->source; }
 

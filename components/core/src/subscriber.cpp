@@ -44,6 +44,13 @@ void CountingReaderListener::on_requested_incompatible_qos(
                      status.last_policy_id);
 }
 
+void CountingReaderListener::on_requested_deadline_missed(dds::DataReader*,
+                                                          const dds::RequestedDeadlineMissedStatus& status) {
+  const auto total = static_cast<std::uint64_t>(status.total_count);
+  deadline_missed.store(total, std::memory_order_relaxed);
+  if (hooks.deadline_missed) hooks.deadline_missed(total);
+}
+
 SampleMeta sample_meta(const dds::SampleInfo& info) {
   SampleMeta meta;
   meta.source_timestamp_ns = info.source_timestamp.to_ns();

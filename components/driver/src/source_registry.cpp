@@ -3,15 +3,21 @@
 #include <algorithm>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 namespace evrace::driver {
 
 namespace {
 
+struct Registration {
+  SourceFactory factory;
+  std::optional<SourceParamsSection> section;
+};
+
 struct Registry {
   std::mutex mutex;
-  std::map<std::string, SourceFactory> factories;  // ordered: sorted names for messages
+  std::map<std::string, Registration> sources;  // ordered: sorted names for messages
 };
 
 // Function-local static: registration may happen during static initialisation elsewhere.
@@ -25,6 +31,22 @@ bool is_builtin(const std::string& name) {
   return std::find(b.begin(), b.end(), name) != b.end();
 }
 
+// A section's keys must sit under "<name>.": they can then collide neither with the driver's
+// keys nor with another source's.
+void check_section(const std::string& name, const SourceParamsSection& section) {
+  if (!section.load || !section.docs) {
+    throw std::invalid_argument("register_source: the params section of '" + name +
+                                "' needs load and docs");
+  }
+  const std::string prefix = name + ".";
+  for (const core::ParamDoc& doc : section.docs()) {
+    if (doc.key.rfind(prefix, 0) != 0 || doc.key.size() == prefix.size()) {
+      throw std::invalid_argument("register_source: key '" + doc.key + "' of source '" + name +
+                                  "' is not under '" + prefix + "'");
+    }
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& builtin_sources() {
@@ -32,21 +54,23 @@ const std::vector<std::string>& builtin_sources() {
   return names;
 }
 
-void register_source(const std::string& name, SourceFactory factory) {
+void register_source(const std::string& name, SourceFactory factory,
+                     std::optional<SourceParamsSection> section) {
   if (name.empty()) throw std::invalid_argument("register_source: empty source name");
   if (is_builtin(name)) {
     throw std::invalid_argument("register_source: '" + name + "' is a built-in source");
   }
   if (!factory) throw std::invalid_argument("register_source: empty factory for '" + name + "'");
+  if (section) check_section(name, *section);
   Registry& r = registry();
   const std::lock_guard lock(r.mutex);
-  r.factories[name] = std::move(factory);
+  r.sources[name] = Registration{std::move(factory), std::move(section)};
 }
 
 void unregister_source(const std::string& name) {
   Registry& r = registry();
   const std::lock_guard lock(r.mutex);
-  r.factories.erase(name);
+  r.sources.erase(name);
 }
 
 bool source_available(const std::string& name) {
@@ -57,16 +81,33 @@ std::vector<std::string> registered_sources() {
   Registry& r = registry();
   const std::lock_guard lock(r.mutex);
   std::vector<std::string> names;
-  names.reserve(r.factories.size());
-  for (const auto& [name, factory] : r.factories) names.push_back(name);
+  names.reserve(r.sources.size());
+  for (const auto& [name, registration] : r.sources) names.push_back(name);
   return names;
 }
 
 SourceFactory find_source_factory(const std::string& name) {
   Registry& r = registry();
   const std::lock_guard lock(r.mutex);
-  const auto it = r.factories.find(name);
-  return it == r.factories.end() ? SourceFactory{} : it->second;
+  const auto it = r.sources.find(name);
+  return it == r.sources.end() ? SourceFactory{} : it->second.factory;
+}
+
+std::optional<SourceParamsSection> find_source_section(const std::string& name) {
+  Registry& r = registry();
+  const std::lock_guard lock(r.mutex);
+  const auto it = r.sources.find(name);
+  return it == r.sources.end() ? std::nullopt : it->second.section;
+}
+
+std::vector<std::pair<std::string, SourceParamsSection>> registered_source_sections() {
+  Registry& r = registry();
+  const std::lock_guard lock(r.mutex);
+  std::vector<std::pair<std::string, SourceParamsSection>> sections;
+  for (const auto& [name, registration] : r.sources) {
+    if (registration.section) sections.emplace_back(name, *registration.section);
+  }
+  return sections;
 }
 
 }  // namespace evrace::driver

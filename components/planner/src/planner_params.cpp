@@ -66,6 +66,8 @@ const core::ParamTable<PlannerNodeParams>& planner_param_table() {
           "with a map: passed once this far through the mapped gate (clear of its frame)");
     t.add("map_detour_clearance_m", member_path(&N::planner, &P::map_detour_clearance_m), "m",
           Range{0, 10}, "with a map: clearance kept from the frame of a gate just passed");
+    t.add("map_hold_pass_radius_m", member_path(&N::planner, &P::map_hold_pass_radius_m), "m",
+          Range{0, 100}, "with a map: a hold that runs out farther than this from the gate is no passage");
     return t;
   }();
   return table;

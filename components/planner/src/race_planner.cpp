@@ -57,6 +57,7 @@ void validate(const PlannerParams& p) {
   check(p.map_size_ratio, 1, 100, "map_size_ratio");
   check(p.gate_frame_m, 0, 10, "gate_frame_m");
   check(p.map_detour_clearance_m, 0, 10, "map_detour_clearance_m");
+  check(p.map_hold_pass_radius_m, 0, 100, "map_hold_pass_radius_m");
 }
 
 double iou(const GateBox& a, const GateBox& b) {
@@ -111,6 +112,13 @@ bool RacePlanner::where_map_expects(const GateBox& box) const {
   const double shortest = fy * outer / (distance + params_.map_radius_m) / params_.map_size_ratio;
   const double h = std::min(box.h, static_cast<double>(params_.image_height));
   return h <= tallest && (h >= shortest || h >= 0.95 * params_.image_height);
+}
+
+bool RacePlanner::near_mapped_gate() const {
+  if (!has_map() || !pose_) return true;  // no map: the hold alone decides
+  const MappedGate& g = map_.gates[last_.gate_index];
+  return std::hypot(g.north - pose_->north, g.east - pose_->east, g.down - pose_->down) <=
+         params_.map_hold_pass_radius_m;
 }
 
 std::optional<MapPose> RacePlanner::detour() const {
@@ -252,12 +260,13 @@ TargetDecision RacePlanner::on_window(int64_t t_ns, std::span<const GateBox> box
       last_.age_s = age;
       return with_bearing();
     }
-    if (target_close_) {
+    if (target_close_ && near_mapped_gate()) {
       pass_gate();
       last_.state = TargetState::Passed;
       last_.target.reset();
       return with_bearing();
     }
+    if (target_close_) ++counters_.map_refused_passages;
     ++counters_.drops;
     target_.reset();
   }

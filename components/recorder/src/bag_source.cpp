@@ -3,6 +3,8 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <any>
+#include <stdexcept>
 
 #include "event_camera_msgs/msg/EventPacketPubSubTypes.h"
 #include "evrace/bag/bag_error.hpp"
@@ -94,13 +96,37 @@ std::string BagSource::name() const {
   return fmt::format("bag {} topic {} ({} {}x{})", path_.string(), topic_, encoding_, resolution_.width, resolution_.height);
 }
 
+const core::ParamTable<BagSourceParams>& bag_source_param_table() {
+  static const core::ParamTable<BagSourceParams> table = [] {
+    core::ParamTable<BagSourceParams> t("driver");  // a section of the driver's params file
+    t.add("bag.topic", &BagSourceParams::topic, "",
+          "EventPacket/EventArray topic played (ROS name, leading /); \"\" = the bag's first "
+          "event topic");
+    return t;
+  }();
+  return table;
+}
+
 void register_bag_source() {
-  driver::register_source("bag", [](const driver::DriverParams& p) -> std::unique_ptr<driver::EventSource> {
+  const auto check = [](const BagSourceParams& own) {
+    if (!own.topic.empty() && own.topic.front() != '/') {
+      throw std::invalid_argument(fmt::format("bag.topic = '{}' must be a ROS name like "
+                                              "/event_camera/events, or \"\" for the bag's first "
+                                              "event topic",
+                                              own.topic));
+    }
+  };
+  const auto factory = [](const driver::DriverParams& p,
+                          const std::any& section) -> std::unique_ptr<driver::EventSource> {
     if (p.file.empty()) {
       throw core::ParamError("source = bag needs a bag: set file (or pass --file BAG)");
     }
-    return std::make_unique<BagSource>(p.file, p.bag_topic);
-  });
+    return std::make_unique<BagSource>(p.file, std::any_cast<const BagSourceParams&>(section).topic);
+  };
+  driver::register_source(
+      "bag", factory,
+      driver::params_section<BagSourceParams>(bag_source_param_table(),
+                                              "a bag played as the event stream (source: bag)", check));
 }
 
 }  // namespace evrace::recorder

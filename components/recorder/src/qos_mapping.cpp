@@ -23,6 +23,9 @@ void match_reader_to(const bag::OfferedQos& offered, dds::DataReaderQos& qos) {
   qos.durability().kind = offered.durability == bag::Durability::TransientLocal
                               ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
                               : dds::VOLATILE_DURABILITY_QOS;
+  // A recorder observes: it requests no deadline (a topic profile may, e.g. /planner/target's),
+  // so that every writer matches it whatever it offers.
+  qos.deadline().period = eprosima::fastrtps::c_TimeInfinite;
 }
 
 void apply_offered(const bag::OfferedQos& offered, dds::DataWriterQos& qos) {

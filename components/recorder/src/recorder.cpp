@@ -226,9 +226,11 @@ void Recorder::subscribe_pending() {
     sub->info.type = d.ros_type;
     sub->info.offered_qos_yaml = bag::offered_qos_yaml({d.offered});
     sub->info.reliable = d.offered.reliability == bag::Reliability::Reliable;
-    const std::string profile = has_reader_profile(d.ros_topic) ? d.ros_topic
-                                : sub->info.reliable ? core::profiles::reliable_reader
-                                                     : core::profiles::sensor_reader;
+    // A reliable writer is recorded with the reliable profile (KEEP_ALL): a topic's own profile
+    // may keep only the last few samples (e.g. /planner/target's KEEP_LAST 10).
+    const std::string profile = sub->info.reliable                ? core::profiles::reliable_reader
+                                : has_reader_profile(d.ros_topic) ? d.ros_topic
+                                                                  : core::profiles::sensor_reader;
     dds::DataReaderQos qos;
     if (participant_->dds_subscriber()->get_datareader_qos_from_profile(profile, qos) !=
         ReturnCode_t::RETCODE_OK) {

@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <any>
 #include <cmath>
 #include <stdexcept>
 
@@ -59,17 +60,36 @@ std::string SimSource::name() const {
                      duration_s_, config_.camera.width, config_.camera.height);
 }
 
+const core::ParamTable<SimSourceParams>& sim_source_param_table() {
+  using P = SimSourceParams;
+  using core::Range;
+  static const core::ParamTable<P> table = [] {
+    core::ParamTable<P> t("driver");  // a section of the driver's params file
+    t.add("sim.duration_s", &P::duration_s, "s", Range{0.001, 1e5},
+          "simulated time per pass; loop restarts the same seed");
+    t.add("sim.seed", &P::seed, "", Range{-1, 9.2e18}, "-1 = the seed of the sim params file");
+    return t;
+  }();
+  return table;
+}
+
 void register_sim_source() {
-  driver::register_source("sim", [](const driver::DriverParams& p) -> std::unique_ptr<driver::EventSource> {
+  const auto factory = [](const driver::DriverParams& p,
+                          const std::any& section) -> std::unique_ptr<driver::EventSource> {
+    const auto& own = std::any_cast<const SimSourceParams&>(section);
     SimConfig config = p.file.empty() ? SimConfig{} : load_sim_config(p.file);
-    if (p.sim.seed >= 0) config.seed = static_cast<uint64_t>(p.sim.seed);
+    if (own.seed >= 0) config.seed = static_cast<uint64_t>(own.seed);
     try {
-      return std::make_unique<SimSource>(config, p.sim.duration_s,
+      return std::make_unique<SimSource>(config, own.duration_s,
                                          p.file.empty() ? "built-in defaults" : p.file);
     } catch (const std::invalid_argument& e) {
       throw core::ParamError(fmt::format("source = sim: {}", e.what()));
     }
-  });
+  };
+  driver::register_source(
+      "sim", factory,
+      driver::params_section(sim_source_param_table(),
+                             "the event-camera simulator streamed live (source: sim)"));
 }
 
 }  // namespace evrace::sim

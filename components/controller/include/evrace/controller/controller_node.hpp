@@ -56,6 +56,7 @@ struct ControllerNodeCounters {
   uint64_t commands_sent = 0;
   uint64_t publish_failures = 0;
   uint64_t liveliness_lost = 0;    // the planner's writer went away while racing
+  uint64_t deadline_missed = 0;    // /planner/target deadline periods without a target (QoS)
   FlightPhase phase = FlightPhase::Idle;
   Mode mode = Mode::Hover;
   ControlCounters law;
@@ -84,6 +85,8 @@ class ControllerNode {
   void stop();   // idempotent; the heartbeat stops with it (PX4 then leaves offboard)
 
   ControllerNodeCounters counters() const;
+  // Planner writers found whose QoS cannot match (e.g. no deadline offered; params/qos).
+  std::uint64_t target_incompatible_qos() const { return target_sub_ ? target_sub_->incompatible_qos() : 0; }
   // TargetGate stamp -> setpoint published (system clock), this window / the whole run.
   core::StatsSnapshot take_latency_window();
   core::StatsSnapshot total_latency();
@@ -99,6 +102,7 @@ class ControllerNode {
     std::optional<int64_t> target_stamp_ns;  // a target arrived since the last tick
   };
   void on_target(const evrace_msgs::msg::TargetGate& msg);
+  void on_target_deadline_missed();
   void run();
   TickOutputs tick(int64_t now_ns, bool planner_matched);  // under mutex_, no DDS calls
   bool publish(const TickOutputs& outputs);                // without mutex_
@@ -125,6 +129,7 @@ class ControllerNode {
   bool target_pending_ = false;      // a target arrived since the last tick
   int64_t pending_stamp_ns_ = 0;     // its window's last event
   bool planner_seen_ = false;        // the planner's writer was matched once
+  bool targets_since_deadline_ = false;  // a target came since the last missed deadline
   ControllerNodeCounters counters_;
   bool stop_ = false;
   int64_t start_ns_ = 0;             // monotonic origin of the link's microseconds

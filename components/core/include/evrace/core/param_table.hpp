@@ -206,6 +206,9 @@ class ParamTable {
     throw std::out_of_range("param table " + node_ + ": no key " + key);
   }
 
+  // The section comments given to section(), in order.
+  const std::vector<std::pair<std::string, std::string>>& sections() const { return sections_; }
+
   std::string yaml(std::string_view header_comment) const {
     return params_yaml(node_, header_comment, docs(), sections_);
   }

@@ -74,6 +74,9 @@ class ParamFile {
   // Throws ParamError listing every node-specific key that no get() read. Keys of the "/**"
   // section are shared by all nodes, so a node may ignore them.
   void finish() const;
+  // The node-specific keys that no get() has read yet, sorted: what finish() would reject (a
+  // loader that reads in parts can say more about them first).
+  std::vector<std::string> unread_keys() const;
 
   const std::string& node_name() const;
   const std::string& source() const;

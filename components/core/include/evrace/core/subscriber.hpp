@@ -23,10 +23,19 @@
 
 namespace evrace::core {
 
+// Called on the middleware's listener thread when a reader's status changes (keep them short;
+// no DDS call on the same reader from them).
+struct ReaderHooks {
+  // The requested deadline (the XML profile's <deadline>) passed without a sample; total count.
+  std::function<void(std::uint64_t total)> deadline_missed;
+};
+
 namespace detail {
 // Counts the reader's status events; the typed listener derives from it.
 class CountingReaderListener : public eprosima::fastdds::dds::DataReaderListener {
  public:
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
   void on_sample_lost(eprosima::fastdds::dds::DataReader* reader,
                       const eprosima::fastdds::dds::SampleLostStatus& status) override;
   void on_sample_rejected(eprosima::fastdds::dds::DataReader* reader,
@@ -38,7 +47,9 @@ class CountingReaderListener : public eprosima::fastdds::dds::DataReaderListener
   std::atomic<std::uint64_t> lost{0};
   std::atomic<std::uint64_t> rejected{0};
   std::atomic<std::uint64_t> incompatible_qos{0};
+  std::atomic<std::uint64_t> deadline_missed{0};
   std::string ros_name;  // for the warning logged on incompatible QoS
+  ReaderHooks hooks;     // set before the reader exists
 };
 
 // The stamps of a taken sample; a reception time the middleware left unset (0) is read from the
@@ -73,15 +84,15 @@ class Subscriber {
 
   Subscriber(Participant& participant, std::string_view topic, Callback callback,
              std::string_view fallback_profile = profiles::default_reader,
-             QosLookup lookup = QosLookup::topic_then_fallback)
+             QosLookup lookup = QosLookup::topic_then_fallback, ReaderHooks hooks = {})
       : Subscriber(participant, topic,
                    MetaCallback([cb = std::move(callback)](Msg& m, const SampleMeta&) { cb(m); }),
-                   fallback_profile, lookup) {}
+                   fallback_profile, lookup, std::move(hooks)) {}
 
   Subscriber(Participant& participant, std::string_view topic, MetaCallback callback,
              std::string_view fallback_profile = profiles::default_reader,
-             QosLookup lookup = QosLookup::topic_then_fallback)
-      : listener_(std::make_unique<Listener>(std::move(callback))),
+             QosLookup lookup = QosLookup::topic_then_fallback, ReaderHooks hooks = {})
+      : listener_(std::make_unique<Listener>(std::move(callback), std::move(hooks))),
         endpoint_(participant, topic, eprosima::fastdds::dds::TypeSupport(new PubSubT()),
                   fallback_profile, lookup, listener_.get()) {}
 
@@ -95,6 +106,8 @@ class Subscriber {
   std::uint64_t rejected() const { return listener_->rejected.load(); }
   // Writers found on the topic whose QoS cannot match this reader (e.g. best effort vs reliable).
   std::uint64_t incompatible_qos() const { return listener_->incompatible_qos.load(); }
+  // Deadline periods (the profile's <deadline>) that passed without a sample.
+  std::uint64_t deadline_missed() const { return listener_->deadline_missed.load(); }
   const std::string& topic() const { return endpoint_.ros_name; }
   const std::string& profile() const { return endpoint_.profile; }
   eprosima::fastdds::dds::DataReader* dds() const { return endpoint_.reader; }
@@ -102,7 +115,7 @@ class Subscriber {
  private:
   class Listener : public detail::CountingReaderListener {
    public:
-    explicit Listener(MetaCallback cb) : callback_(std::move(cb)) {}
+    Listener(MetaCallback cb, ReaderHooks h) : callback_(std::move(cb)) { hooks = std::move(h); }
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
       eprosima::fastdds::dds::SampleInfo info;
       // One sample object reused: its buffers (e.g. EventPacket.events) keep their capacity.

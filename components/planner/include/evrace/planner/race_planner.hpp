@@ -25,7 +25,9 @@
 //     is still followed by the image alone;
 //   - the gate is passed when the pose crosses its mapped plane, moved map_passage_after_m
 //     along the normal (clear of the frame), inside the opening widened by map_passage_margin_m:
-//     at once, not a hold later; the hold stays as the fallback;
+//     at once, not a hold later; the hold stays as the fallback, but only within
+//     map_hold_pass_radius_m of the mapped gate (a close false box that vanishes far from any
+//     gate, e.g. on the floor before take-off, is dropped, not passed);
 //   - when the next gate lies back through the plane of the gate just passed and the straight
 //     way to it would meet that gate's frame (a turn of more than 90 deg), the planner first
 //     steers around the frame (a waypoint map_detour_clearance_m beyond it), with no target;
@@ -64,6 +66,7 @@ struct PlannerParams {
   double map_passage_margin_m = 0.75;  // [m] crossing the mapped plane this far outside the opening
   double map_passage_after_m = 0.5;   // [m] passed once this far through (clear of the frame)
   double map_detour_clearance_m = 0.6;  // [m] between the drone's path and a passed gate's frame
+  double map_hold_pass_radius_m = 2.0;  // [m] a hold that runs out farther from the gate: no passage
 };
 
 // Throws std::invalid_argument naming the field and value.
@@ -101,6 +104,7 @@ struct PlannerCounters {
   uint64_t map_rejected_boxes = 0;  // boxes not where the map puts the next gate (acquisition)
   uint64_t map_passages = 0;        // passages by crossing the mapped gate
   uint64_t detour_windows = 0;      // windows spent steering around a passed gate's frame
+  uint64_t map_refused_passages = 0;  // holds that ran out far from the mapped gate (dropped)
 };
 
 class RacePlanner {
@@ -128,7 +132,8 @@ class RacePlanner {
   void acquire(std::span<const GateBox> boxes, int64_t t_ns);
   void pass_gate();
   bool where_map_expects(const GateBox& box) const;
-  std::optional<MapPose> detour() const;  // the waypoint around the passed gate, when in the way
+  std::optional<MapPose> detour() const;
+  bool near_mapped_gate() const;  // true without a map  // the waypoint around the passed gate, when in the way
   const TargetDecision& with_bearing();  // last_, with the map's bearing of the next gate
 
   PlannerParams params_;

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "evrace/bag/bag_reader.hpp"
+#include "evrace/core/interfaces.hpp"
+#include "evrace/core/param_table.hpp"
 #include "evrace/driver/event_source.hpp"
 #include "evrace/events/codec.hpp"
 
@@ -45,8 +47,17 @@ class BagSource : public driver::EventSource {
   uint64_t skipped_ = 0;
 };
 
-// Registers BagSource as the driver's source "bag" (file = the bag, bag_topic = its topic). The
-// driver library cannot do this itself: the recorder links the driver, not the other way round.
+// The source's own keys in the driver's params file ("bag.topic"), registered as its params
+// section so that the driver does not know them. The driver's `file` names the bag.
+struct BagSourceParams {
+  std::string topic{core::topics::kEvents};  // EventPacket/EventArray topic played; "" = the first
+};
+// bag.topic must be "" or a ROS name with a leading '/' (the registered section checks it).
+const core::ParamTable<BagSourceParams>& bag_source_param_table();
+
+// Registers BagSource as the driver's source "bag" with its params section (file = the bag,
+// bag.topic = its topic). The driver library cannot do this itself: the recorder links the
+// driver, not the other way round.
 void register_bag_source();
 
 }  // namespace evrace::recorder

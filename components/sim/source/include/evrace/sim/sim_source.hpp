@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "evrace/core/param_table.hpp"
 #include "evrace/driver/event_source.hpp"
 #include "evrace/events/boxes.hpp"
 #include "evrace/sim/simulator.hpp"
@@ -53,8 +54,17 @@ class SimSource : public driver::EventSource {
   size_t pending_pos_ = 0;
 };
 
-// Registers SimSource as the driver's source "sim": file = sim params file ("" = built-in
-// defaults), sim.duration_s, sim.seed (-1 = the file's seed).
+// The source's own keys in the driver's params file, "sim.duration_s" and "sim.seed" (registered
+// as the source's params section, so the driver does not know them). The driver's `file` names
+// the simulator's params file (params/sim.yaml layout; "" = the built-in defaults).
+struct SimSourceParams {
+  double duration_s = 60.0;  // simulated seconds per pass (loop restarts the same seed)
+  long seed = -1;            // -1 = the seed of the sim params file
+};
+const core::ParamTable<SimSourceParams>& sim_source_param_table();
+
+// Registers SimSource as the driver's source "sim" with its params section (the table above):
+// file = sim params file ("" = built-in defaults), sim.duration_s, sim.seed (-1 = the file's seed).
 void register_sim_source();
 
 }  // namespace evrace::sim
