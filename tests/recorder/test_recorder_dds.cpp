@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <thread>
 
 #include "bag_test_util.hpp"
@@ -99,6 +100,25 @@ TEST_F(RecorderDds, GivenReliableWriter_WhenRecorded_ThenEveryMessageStoredByteF
     ++i;
   }
   EXPECT_EQ(i, uint64_t(kCount));
+}
+
+TEST_F(RecorderDds, GivenAPublisherRunningFirst_WhenTheRecorderStartsAfterIt_ThenItIsSubscribedEveryTime) {
+  // The recorder's discovery listener used to be set after its participant, its diagnostics
+  // participant and its bag writer were created: a writer discovered in between was never
+  // recorded (the main job lost /planner/target). With diagnostics on (the slow path), 8 times.
+  core::Participant pub_participant(test::participant("talker"));
+  core::Publisher<TwistPubSub> pub(pub_participant, "/evrace_test/first", core::profiles::default_writer,
+                                   core::QosLookup::fallback_only);
+  for (int run = 0; run < 8; ++run) {
+    TempDir dir("rec_first_" + std::to_string(run));
+    RecorderParams params = params_for(dir / "bag");
+    params.topics = {"/evrace_test/first"};
+    params.diagnostics_period_s = 1.0;
+    Recorder rec(params, test::participant("recorder"));
+    rec.start();
+    EXPECT_TRUE(rec.wait_for_topics(1, std::chrono::seconds(10))) << "run " << run;
+    rec.stop();
+  }
 }
 
 TEST_F(RecorderDds, GivenBestEffortWriterAndOtherTopics_WhenRecordingANamespace_ThenOnlyItIsRecordedAsBestEffort) {

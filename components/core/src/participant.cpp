@@ -92,7 +92,8 @@ Participant::Participant(ParticipantOptions options)
                                options.participant_profile));
   }
   qos.name(names_.node_name());
-  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id_), qos);
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id_), qos,
+                                             options.listener, options.listener_mask);
   if (participant_ == nullptr) {
     throw DdsError(
         fmt::format("cannot create DDS participant '{}' on domain {} (profile '{}' of {})",

@@ -699,7 +699,10 @@ void FlightsimNode::run() {
         }
       }
       m.run_camera();
-      m.publish_due(start_ns);
+      // Stamps are the wall time at which the world shows that sim instant: after a slip the
+      // world resumed slip_ns later, so without it every later stamp would look slip_ns old
+      // (a run measured event -> setpoint at 105 ms for one 86 ms slip).
+      m.publish_due(start_ns + slip_ns);
       m.snapshot(m.end);
       if (m.end != FlightsimEnd::Running &&
           m.sim_ns >= to_ns(m.end_time_s) + m.linger_ns) {
@@ -721,7 +724,7 @@ void FlightsimNode::run() {
     m.end_time_s = static_cast<double>(m.sim_ns) * 1e-9;
     ended_.store(true);
     try {
-      m.publish_race_status(start_ns, true);  // ABORTED, for whoever listens
+      m.publish_race_status(start_ns + slip_ns, true);  // ABORTED, for whoever listens
     } catch (...) {
     }
   }

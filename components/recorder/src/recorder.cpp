@@ -108,8 +108,8 @@ Recorder::Recorder(const RecorderParams& params, core::ParticipantOptions partic
   wo.max_file_bytes = params_.max_bag_size_bytes;
   wo.max_file_duration_ns = static_cast<uint64_t>(params_.max_bag_duration_s * 1e9);
   if (participant.node_name.empty()) participant.node_name = "recorder";
-  participant_ = std::make_unique<core::Participant>(participant);
-  std::vector<rtps::GuidPrefix_t> own{participant_->dds()->guid().guidPrefix};
+  bag_ = std::make_unique<RosbagWriter>(wo);
+  std::vector<rtps::GuidPrefix_t> own;
   if (params_.diagnostics_period_s > 0) {
     // Its own participant: the recorder's participant registers raw types under every name it
     // records, including diagnostic_msgs::msg::dds_::DiagnosticArray_ when another node publishes
@@ -119,15 +119,17 @@ Recorder::Recorder(const RecorderParams& params, core::ParticipantOptions partic
     diagnostics_participant_ = std::make_unique<core::Participant>(dp);
     own.push_back(diagnostics_participant_->dds()->guid().guidPrefix);
   }
-  bag_ = std::make_unique<RosbagWriter>(wo);
-  discovery_ = std::make_unique<RecorderDiscoveryListener>(*this, own);
-  // Set right after creation: remote endpoints are announced only after participant discovery
-  // (a network round trip), so none is missed.
+  // The discovery listener goes to create_participant itself, after everything it calls into
+  // exists: set afterwards, writers discovered in between were never recorded (issue
+  // "Robustness": /planner/target missed by the main job's recorder). The recorder's own
+  // participant has readers only, so only the diagnostics participant's writers are ours.
   // Discovery callbacks need a non-empty mask; data_on_readers must stay off or it would take
   // precedence over the readers' own on_data_available.
-  dds::StatusMask mask = dds::StatusMask::all();
-  mask >> dds::StatusMask::data_on_readers();
-  participant_->dds()->set_listener(discovery_.get(), mask);
+  discovery_ = std::make_unique<RecorderDiscoveryListener>(*this, own);
+  participant.listener = discovery_.get();
+  participant.listener_mask = dds::StatusMask::all();
+  participant.listener_mask >> dds::StatusMask::data_on_readers();
+  participant_ = std::make_unique<core::Participant>(participant);
   if (diagnostics_participant_) {
     diagnostics_ = std::make_unique<core::DiagnosticsPublisher>(
         *diagnostics_participant_, participant.node_name,

@@ -8,6 +8,7 @@
 //
 // Endpoints (Publisher/Subscriber) must be destroyed before their Participant.
 
+#include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
 #include <memory>
@@ -21,6 +22,7 @@
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
+class DomainParticipantListener;
 class Publisher;
 class Subscriber;
 class Topic;
@@ -70,6 +72,10 @@ struct ParticipantOptions {
   std::string profiles_file;        // empty: default_qos_profiles_file()
   std::string participant_profile = profiles::participant;
   std::optional<int> domain_id;  // empty: ros_domain_id()
+  // Given to create_participant itself: a listener set afterwards can miss endpoints discovered
+  // in between (the recorder's discovery). It must outlive the participant.
+  eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr;
+  eprosima::fastdds::dds::StatusMask listener_mask = eprosima::fastdds::dds::StatusMask::all();
 };
 
 class Participant {
