@@ -5,6 +5,7 @@
 
 #include "evrace/core/params.hpp"
 #include "evrace/driver/driver_params.hpp"
+#include "params_test_util.hpp"
 
 #ifndef EVRACE_SOURCE_DIR
 #error "EVRACE_SOURCE_DIR must point at the repository root"
@@ -13,21 +14,8 @@
 namespace evrace::driver {
 namespace {
 
-DriverParams from_yaml(const std::string& body) {
-  core::ParamFile f = core::ParamFile::from_string("driver:\n  ros__parameters:\n" + body, "driver",
-                                                   "test_driver.yaml");
-  return load_driver_params(f);
-}
-
-// The error message of loading body, or "" if it loaded.
-std::string error_of(const std::string& body) {
-  try {
-    from_yaml(body);
-  } catch (const core::ParamError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
+using test::from_yaml;
 
 // The driver's own part of params/driver.yaml: what `evrace params driver` writes with no source
 // registered (test_driver links no source; tests/tools checks the shipped file with bag and sim).

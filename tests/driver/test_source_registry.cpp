@@ -9,26 +9,14 @@
 #include "evrace/core/param_table.hpp"
 #include "evrace/core/params.hpp"
 #include "evrace/driver/driver_params.hpp"
+#include "params_test_util.hpp"
 #include "evrace/driver/source_registry.hpp"
 
 namespace evrace::driver {
 namespace {
 
-DriverParams from_yaml(const std::string& body) {
-  core::ParamFile f = core::ParamFile::from_string("driver:\n  ros__parameters:\n" + body, "driver",
-                                                   "registry_test.yaml");
-  return load_driver_params(f);
-}
-
-// The error message of loading body, or "" if it loaded.
-std::string error_of(const std::string& body) {
-  try {
-    from_yaml(body);
-  } catch (const core::ParamError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
+using test::from_yaml;
 
 // Emits `count` events one microsecond apart, with what it was made from in its name.
 class FakeSource : public EventSource {
@@ -100,7 +88,7 @@ TEST_F(SourceRegistryTest, GivenAnUnregisteredSource_WhenParamsLoaded_ThenParamE
     FAIL() << "loaded an unregistered source";
   } catch (const core::ParamError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("registry_test.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("test_driver.yaml"), std::string::npos) << what;
     EXPECT_NE(what.find("source"), std::string::npos) << what;
     EXPECT_NE(what.find("'fake'"), std::string::npos) << what;
     EXPECT_NE(what.find("file, synthetic"), std::string::npos) << what;
@@ -175,7 +163,7 @@ TEST_F(SourceRegistryTest, GivenASourceWithoutASection_WhenMade_ThenItsFactoryGe
 TEST_F(SourceRegistryTest, GivenAFakeSection_WhenKeyOutOfRange_ThenParamErrorNamesKeyAndValue) {
   register_fake_with_section();
   const std::string e = error_of("    source: fake\n    fake: {gain: 11}\n");
-  EXPECT_NE(e.find("registry_test.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("test_driver.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("fake.gain = 11"), std::string::npos) << e;
   EXPECT_NE(e.find("out of range"), std::string::npos) << e;
 }
@@ -216,7 +204,7 @@ TEST_F(SourceRegistryTest, GivenTheSectionOfASourceNotSelected_WhenLoaded_ThenIt
 TEST_F(SourceRegistryTest, GivenAKeyOfAnUnregisteredSourcesSection_WhenLoaded_ThenTheErrorNamesKeyAndSource) {
   register_fake_with_section();
   const std::string e = error_of("    other: {rate: 2}\n");
-  EXPECT_NE(e.find("registry_test.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("test_driver.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("'other.rate'"), std::string::npos) << e;
   EXPECT_NE(e.find("'other' is not a registered event source"), std::string::npos) << e;
   EXPECT_NE(e.find("registered: fake"), std::string::npos) << e;
