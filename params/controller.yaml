@@ -22,6 +22,12 @@ controller:
     k_search_yaw: 1.5           # [rad/s per rad] with the planner's gate map: search toward the
                                 # next gate's bearing, up to |search_yaw_rate| (0 = off);
                                 # range 0..100
+    approach_speed: 1.0         # [m/s] with the planner's gate map: forward speed at most this near
+                                # the gate (0 = off); range 0..10
+    approach_fraction: 0.7      # [-] with the planner's gate map: and at most this share of v_long
+                                # near the gate; range 0.01..1
+    approach_distance_m: 2.5    # [m] with the planner's gate map: 'near' is closer than this
+                                # (horizontal); range 0..100
     land_after_s: 10.0          # [s] no target this long: land (latched); range 0.01..3600
     stale_after_s: 0.25         # [s] no detection message this long: hover; range 0.001..60
     image_width: 240            # [px] sensor width (I_cx = width / 2); range 1..4096

@@ -106,6 +106,29 @@ TEST(Failsafe, GivenAMapBearing_WhenSearching_ThenTurnTowardItWithinTheSearchRat
   EXPECT_DOUBLE_EQ(s.yaw_rate, 0.0);
 }
 
+TEST(ControlLaw, GivenAMapDistance_WhenNearTheGate_ThenForwardAtMostTheApproachSpeed) {
+  ControlParams p = fast_params();
+  p.v_long = 2.0;
+  ImageBasedController c(p);
+  EXPECT_DOUBLE_EQ(track(c, 0, 50 * kMs, 120, 90).vx, 2.0);  // no map: the paper's v_long
+  ASSERT_TRUE(c.on_gate_distance(60 * kMs, 6.0));
+  EXPECT_DOUBLE_EQ(track(c, 60 * kMs, 100 * kMs, 120, 90).vx, 2.0);  // far
+  ASSERT_TRUE(c.on_gate_distance(110 * kMs, 2.0));
+  EXPECT_DOUBLE_EQ(track(c, 110 * kMs, 150 * kMs, 120, 90).vx, p.approach_speed);  // near
+  EXPECT_FALSE(c.on_gate_distance(160 * kMs, -1.0));
+  EXPECT_FALSE(c.on_gate_distance(160 * kMs, std::numeric_limits<double>::infinity()));
+  EXPECT_EQ(c.counters().rejected_targets, 2u);
+  p.v_long = 1.0;  // slower than approach_speed: approach_fraction of it
+  ImageBasedController slow(p);
+  slow.on_gate_distance(0, 1.0);
+  EXPECT_DOUBLE_EQ(track(slow, 0, 50 * kMs, 120, 90).vx, p.approach_fraction * 1.0);
+  p.v_long = 2.0;
+  p.approach_speed = 0;  // off
+  ImageBasedController off(p);
+  off.on_gate_distance(0, 1.0);
+  EXPECT_DOUBLE_EQ(track(off, 0, 50 * kMs, 120, 90).vx, 2.0);
+}
+
 TEST(Failsafe, GivenNoTargetButFreshDetections_WhenTimePasses_ThenSearchThenLandLatched) {
   ImageBasedController c(fast_params());  // search after 1 s, land after 10 s
   track(c, 0, 100 * kMs, 120, 90);

@@ -203,7 +203,8 @@ json to_json(const evrace_msgs::msg::TargetGate& m)
           {"window_events", m.window_events()}, {"gate_visible", m.gate_visible()},
           {"bbox", to_json(m.bbox())}, {"score", j_float(m.score())},
           {"detection_count", m.detection_count()}, {"gate_id", m.gate_id()}, {"state", m.state()},
-          {"age_s", j_float(m.age_s())}, {"next_gate_bearing", j_float(m.next_gate_bearing())}};
+          {"age_s", j_float(m.age_s())}, {"next_gate_bearing", j_float(m.next_gate_bearing())},
+          {"next_gate_distance", j_float(m.next_gate_distance())}};
 }
 json to_json(const evrace_msgs::msg::RaceStatus& m)
 {
@@ -569,6 +570,7 @@ evrace_msgs::msg::TargetGate sample_target_gate()
   g.state(evrace_msgs::msg::TargetGate_Constants::STATE_HOLDING);
   g.age_s(0.375F);
   g.next_gate_bearing(-0.25F);
+  g.next_gate_distance(3.5F);
   return g;
 }
 

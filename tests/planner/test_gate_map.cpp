@@ -195,6 +195,27 @@ TEST(MapAidedPlanner, AHoldRunningOutFarFromTheMappedGateIsNoPassage) {
   EXPECT_EQ(p.counters().passages, 0u);
 }
 
+TEST(MapAidedPlanner, ACloseGateStillAheadStaysHeldPastTheHoldUntilItsPlaneIsCrossed) {
+  RacePlanner p = mapped_planner();
+  p.on_pose(pose_at(3.5, 0));
+  int64_t t = 0;
+  TargetDecision d;
+  const std::vector<GateBox> close_gate = {gate_box(1.5)};
+  for (int i = 0; i < 3; ++i, t += 30 * kMs) d = p.on_window(t, close_gate);
+  ASSERT_EQ(d.state, TargetState::Tracking);
+  // Out of view, and slow: 2 s (past the 1 s hold) creeping from 4.0 m to 4.9 m north, still
+  // before gate 0's plane at 5 m.
+  for (int i = 0; i < 66; ++i, t += 30 * kMs) {
+    p.on_pose(pose_at(4.0 + 0.9 * i / 65.0, 0));
+    d = p.on_window(t, {});
+    ASSERT_EQ(d.state, TargetState::Holding) << i;
+  }
+  p.on_pose(pose_at(5.6, 0));  // through, 0.5 m beyond
+  d = p.on_window(t, {});
+  EXPECT_EQ(d.state, TargetState::Passed);
+  EXPECT_EQ(p.counters().map_passages, 1u);
+}
+
 TEST(MapAidedPlanner, AJumpOfThePoseIsNotAPassage) {
   RacePlanner p = mapped_planner();
   p.on_pose(pose_at(0, 0));

@@ -37,6 +37,11 @@ void validate(const ControlParams& p) {
   require_non_negative("max_yaw_rate", p.max_yaw_rate);
   require_non_negative("search_speed", p.search_speed);
   require_non_negative("k_search_yaw", p.k_search_yaw);
+  require_non_negative("approach_speed", p.approach_speed);
+  require_non_negative("approach_distance_m", p.approach_distance_m);
+  if (!(p.approach_fraction > 0 && p.approach_fraction <= 1)) {
+    throw std::invalid_argument(fmt::format("controller: approach_fraction = {} must be in (0, 1]", p.approach_fraction));
+  }
   if (!(p.max_accel > 0.0) || !std::isfinite(p.max_accel)) {
     throw std::invalid_argument(fmt::format("controller: max_accel = {} must be > 0", p.max_accel));
   }
@@ -102,6 +107,15 @@ bool ImageBasedController::on_search_bearing(int64_t t_ns, double bearing_rad) {
   return true;
 }
 
+bool ImageBasedController::on_gate_distance(int64_t t_ns, double distance_m) {
+  if (!std::isfinite(distance_m) || distance_m < 0 || t_ns < last_input_ns_) {
+    ++counters_.rejected_targets;
+    return false;
+  }
+  gate_distance_ = distance_m;
+  return true;
+}
+
 void ImageBasedController::on_gate_passed(int64_t t_ns) {
   if (t_ns < last_input_ns_) {
     ++counters_.rejected_targets;
@@ -146,6 +160,9 @@ Setpoint ImageBasedController::command(int64_t now_ns) const {
   const double ey = 0.5 * params_.image_height - target_y_;  // I_cy - c_y
   s.mode = Mode::Track;
   s.vx = params_.v_long;
+  if (params_.approach_speed > 0 && gate_distance_ && *gate_distance_ < params_.approach_distance_m) {
+    s.vx = std::min({s.vx, params_.approach_speed, params_.approach_fraction * params_.v_long});
+  }
   s.vy = saturate(params_.k_lat * ex, params_.max_lateral);
   s.vz = saturate(params_.k_ver * ey, params_.max_vertical);
   s.yaw_rate = saturate(params_.k_yaw * ex, params_.max_yaw_rate);

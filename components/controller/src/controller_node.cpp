@@ -172,6 +172,9 @@ void ControllerNode::on_target(const evrace_msgs::msg::TargetGate& msg) {
     if (!std::isnan(msg.next_gate_bearing()) && !law_.on_search_bearing(now, msg.next_gate_bearing())) {
       ++counters_.rejected_targets;
     }
+    if (!std::isnan(msg.next_gate_distance()) && !law_.on_gate_distance(now, msg.next_gate_distance())) {
+      ++counters_.rejected_targets;
+    }
     target_pending_ = true;
     pending_stamp_ns_ = stamp;
   }

@@ -39,6 +39,12 @@ const core::ParamTable<ControllerNodeParams>& controller_param_table() {
           "yaw rate while searching (positive = counter-clockwise seen from above)");
     t.add("k_search_yaw", member_path(&N::law, &P::k_search_yaw), "rad/s per rad", Range{0, 100},
           "with the planner's gate map: search toward the next gate's bearing, up to |search_yaw_rate| (0 = off)");
+    t.add("approach_speed", member_path(&N::law, &P::approach_speed), "m/s", Range{0, 10},
+          "with the planner's gate map: forward speed at most this near the gate (0 = off)");
+    t.add("approach_fraction", member_path(&N::law, &P::approach_fraction), "-", Range{0.01, 1},
+          "with the planner's gate map: and at most this share of v_long near the gate");
+    t.add("approach_distance_m", member_path(&N::law, &P::approach_distance_m), "m", Range{0, 100},
+          "with the planner's gate map: 'near' is closer than this (horizontal)");
     t.add("land_after_s", member_path(&N::law, &P::land_after_s), "s", Range{0.01, 3600}, "no target this long: land (latched)");
     t.add("stale_after_s", member_path(&N::law, &P::stale_after_s), "s", Range{0.001, 60}, "no detection message this long: hover");
     t.add("image_width", member_path(&N::law, &P::image_width), "px", Range{1, 4096}, "sensor width (I_cx = width / 2)");

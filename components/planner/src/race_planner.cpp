@@ -121,6 +121,13 @@ bool RacePlanner::near_mapped_gate() const {
          params_.map_hold_pass_radius_m;
 }
 
+bool RacePlanner::mapped_gate_ahead() const {
+  if (!has_map() || !pose_) return false;
+  const MappedGate& g = map_.gates[last_.gate_index];
+  const double along = (pose_->north - g.north) * std::cos(g.yaw) + (pose_->east - g.east) * std::sin(g.yaw);
+  return along < 0 && near_mapped_gate();
+}
+
 std::optional<MapPose> RacePlanner::detour() const {
   if (!has_map() || !pose_ || last_.gates_passed == 0 || map_.gates.size() < 2 || last_.finished) return {};
   const size_t n_gates = map_.gates.size();
@@ -145,7 +152,10 @@ std::optional<MapPose> RacePlanner::detour() const {
 
 const TargetDecision& RacePlanner::with_bearing() {
   last_.next_gate_bearing.reset();
+  last_.next_gate_distance.reset();
   if (has_map() && pose_ && !last_.finished) {
+    const MappedGate& next = map_.gates[last_.gate_index];
+    last_.next_gate_distance = std::hypot(next.north - pose_->north, next.east - pose_->east);
     if (const auto around = detour()) {
       MappedGate waypoint;
       waypoint.north = around->north;
@@ -254,7 +264,10 @@ TargetDecision RacePlanner::on_window(int64_t t_ns, std::span<const GateBox> box
       return with_bearing();
     }
     const double age = static_cast<double>(t_ns - last_seen_ns_) * 1e-9;
-    if (age <= (target_close_ ? params_.hold_s : params_.lost_s)) {
+    // With a map, a close gate still ahead (within reach, before its plane) stays held past
+    // hold_s: the crossing will pass it (a slow approach outlasts the hold).
+    const bool still_ahead = target_close_ && mapped_gate_ahead();
+    if (age <= (target_close_ ? params_.hold_s : params_.lost_s) || still_ahead) {
       last_.state = TargetState::Holding;
       last_.target = target_;
       last_.age_s = age;

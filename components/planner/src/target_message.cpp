@@ -68,6 +68,8 @@ void fill_target_gate(const TargetDecision& d, const PlannerParams& params,
   out.age_s(static_cast<float>(d.age_s));
   out.next_gate_bearing(d.next_gate_bearing ? static_cast<float>(*d.next_gate_bearing)
                                             : std::numeric_limits<float>::quiet_NaN());
+  out.next_gate_distance(d.next_gate_distance ? static_cast<float>(*d.next_gate_distance)
+                                              : std::numeric_limits<float>::quiet_NaN());
   vision_msgs::msg::BoundingBox2D box;
   out.score(0.0F);
   if (d.target && (d.state == TargetState::Tracking || d.state == TargetState::Holding)) {

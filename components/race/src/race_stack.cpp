@@ -14,6 +14,7 @@ planner::TargetDecision RaceStack::on_detections(int64_t t_ns, int64_t window_ns
   if (d.state == planner::TargetState::Passed) control_.on_gate_passed(t_ns);
   if (d.target) control_.on_target(t_ns, d.target->cx, d.target->cy);
   if (d.next_gate_bearing) control_.on_search_bearing(t_ns, *d.next_gate_bearing);
+  if (d.next_gate_distance) control_.on_gate_distance(t_ns, *d.next_gate_distance);
   if (d.finished && config_.land_after_finish && link_.phase() == controller::FlightPhase::Racing) {
     link_.land(to_us(t_ns));
   }

@@ -30,3 +30,5 @@ float32 age_s
 # With a gate map (beyond the paper): the next gate's bearing from the heading [rad], positive to
 # the right, or of a waypoint around the gate just passed when its frame is in the way; NaN without a map.
 float32 next_gate_bearing
+# With a gate map: the horizontal distance to the next gate [m]; NaN without a map.
+float32 next_gate_distance

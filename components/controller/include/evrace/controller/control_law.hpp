@@ -36,6 +36,10 @@ struct ControlParams {
   double search_yaw_rate = 0.75;   // [rad/s] while searching (positive = counter-clockwise, FLU)
   double k_search_yaw = 1.5;       // [rad/s per rad] with a map's bearing (on_search_bearing):
                                    // search toward it, up to |search_yaw_rate|; 0 = ignore it
+  double approach_speed = 1.0;     // [m/s] with a map's distance (on_gate_distance): forward speed
+                                   // at most this within approach_distance_m of the gate; 0 = off
+  double approach_fraction = 0.7;  // and at most this share of v_long (1 = only approach_speed)
+  double approach_distance_m = 2.5;  // [m]
   double land_after_s = 10.0;      // [s] no target this long: land
   double stale_after_s = 0.25;     // [s] no detection message this long: hover
   uint32_t image_width = 240;      // [px] the sensor (I_cx = width / 2)
@@ -74,6 +78,10 @@ class ImageBasedController {
   // The planner's map puts the next gate bearing_rad right of the heading (beyond the paper):
   // searching turns toward it. Returns false (and counts it) for a non-finite value.
   bool on_search_bearing(int64_t t_ns, double bearing_rad);
+  // The planner's map puts the next gate distance_m away (beyond the paper): within
+  // approach_distance_m the drone flies at most approach_speed, so that it meets the gate and
+  // the turn after it at the speed it can line up and stop at. False (counted) for bad values.
+  bool on_gate_distance(int64_t t_ns, double distance_m);
   // The planner says the target gate is behind: search for the next one until a target comes.
   void on_gate_passed(int64_t t_ns);
   // The detector's liveliness was lost or a deadline missed: hover until detections come again.
@@ -98,6 +106,7 @@ class ImageBasedController {
   bool landing_ = false;
   bool passed_ = false;  // a gate passed, no target since
   std::optional<double> search_bearing_;
+  std::optional<double> gate_distance_;
   std::optional<Setpoint> last_;
   ControlCounters counters_;
 };

@@ -27,7 +27,8 @@
 //     along the normal (clear of the frame), inside the opening widened by map_passage_margin_m:
 //     at once, not a hold later; the hold stays as the fallback, but only within
 //     map_hold_pass_radius_m of the mapped gate (a close false box that vanishes far from any
-//     gate, e.g. on the floor before take-off, is dropped, not passed);
+//     gate, e.g. on the floor before take-off, is dropped, not passed), and a close gate still
+//     before its plane within that radius stays held past hold_s (a slow approach);
 //   - when the next gate lies back through the plane of the gate just passed and the straight
 //     way to it would meet that gate's frame (a turn of more than 90 deg), the planner first
 //     steers around the frame (a waypoint map_detour_clearance_m beyond it), with no target;
@@ -92,6 +93,7 @@ struct TargetDecision {
   uint32_t gates_passed = 0;      // over the race
   bool finished = false;          // every lap flown
   std::optional<double> next_gate_bearing;  // [rad] the map's, right positive (with a map and a pose)
+  std::optional<double> next_gate_distance;  // [m] the map's, horizontal, to the next gate itself
 };
 
 struct PlannerCounters {
@@ -133,7 +135,8 @@ class RacePlanner {
   void pass_gate();
   bool where_map_expects(const GateBox& box) const;
   std::optional<MapPose> detour() const;
-  bool near_mapped_gate() const;  // true without a map  // the waypoint around the passed gate, when in the way
+  bool near_mapped_gate() const;   // true without a map
+  bool mapped_gate_ahead() const;  // near and before its plane; false without a map  // the waypoint around the passed gate, when in the way
   const TargetDecision& with_bearing();  // last_, with the map's bearing of the next gate
 
   PlannerParams params_;
