@@ -104,16 +104,22 @@ double box_bearing(double centre_x_px, double width_px, double hfov_rad) {
   return std::atan((centre_x_px - 0.5 * width_px) / f);
 }
 
+double along_normal(const MappedGate& gate, double north, double east) {
+  return (north - gate.north) * std::cos(gate.yaw) + (east - gate.east) * std::sin(gate.yaw);
+}
+
+double across_normal(const MappedGate& gate, double north, double east) {
+  return -(north - gate.north) * std::sin(gate.yaw) + (east - gate.east) * std::cos(gate.yaw);
+}
+
 bool crossed(const MappedGate& gate, const MapPose& from, const MapPose& to, double margin_m) {
-  const double nn = std::cos(gate.yaw), ne = std::sin(gate.yaw);  // normal
-  const double s0 = (from.north - gate.north) * nn + (from.east - gate.east) * ne;
-  const double s1 = (to.north - gate.north) * nn + (to.east - gate.east) * ne;
+  const double s0 = along_normal(gate, from.north, from.east);
+  const double s1 = along_normal(gate, to.north, to.east);
   if (!(s0 < 0 && s1 >= 0)) return false;
   const double t = -s0 / (s1 - s0);
-  const double n = from.north + t * (to.north - from.north) - gate.north;
-  const double e = from.east + t * (to.east - from.east) - gate.east;
+  const double lateral = across_normal(gate, from.north + t * (to.north - from.north),
+                                       from.east + t * (to.east - from.east));
   const double d = from.down + t * (to.down - from.down) - gate.down;
-  const double lateral = -n * ne + e * nn;
   const double half = 0.5 * gate.inner_m + margin_m;
   return std::abs(lateral) <= half && std::abs(d) <= half;
 }

@@ -123,31 +123,29 @@ bool RacePlanner::near_mapped_gate() const {
 
 bool RacePlanner::mapped_gate_ahead() const {
   if (!has_map() || !pose_) return false;
-  const MappedGate& g = map_.gates[last_.gate_index];
-  const double along = (pose_->north - g.north) * std::cos(g.yaw) + (pose_->east - g.east) * std::sin(g.yaw);
-  return along < 0 && near_mapped_gate();
+  return along_normal(map_.gates[last_.gate_index], pose_->north, pose_->east) < 0 && near_mapped_gate();
 }
 
-std::optional<MapPose> RacePlanner::detour() const {
+std::optional<MappedGate> RacePlanner::detour() const {
   if (!has_map() || !pose_ || last_.gates_passed == 0 || map_.gates.size() < 2 || last_.finished) return {};
   const size_t n_gates = map_.gates.size();
   const MappedGate& passed = map_.gates[(last_.gate_index + n_gates - 1) % n_gates];
   const MappedGate& next = map_.gates[last_.gate_index];
-  const double nn = std::cos(passed.yaw), ne = std::sin(passed.yaw);  // normal
-  auto along = [&](double north, double east) { return (north - passed.north) * nn + (east - passed.east) * ne; };
-  auto across = [&](double north, double east) { return -(north - passed.north) * ne + (east - passed.east) * nn; };
-  const double s_pose = along(pose_->north, pose_->east), s_next = along(next.north, next.east);
+  const double s_pose = along_normal(passed, pose_->north, pose_->east);
+  const double s_next = along_normal(passed, next.north, next.east);
   if (!(s_pose > 0 && s_next < 0)) return {};  // the next gate is not back through the passed one's plane
   const double t = s_pose / (s_pose - s_next);
-  const double u = (1 - t) * across(pose_->north, pose_->east) + t * across(next.north, next.east);
+  const double across_next = across_normal(passed, next.north, next.east);
+  const double u = (1 - t) * across_normal(passed, pose_->north, pose_->east) + t * across_next;
   const double half = 0.5 * passed.inner_m + params_.gate_frame_m;
   if (std::abs(u) >= half + params_.map_detour_clearance_m) return {};  // the way is clear of its frame
-  const double side = u != 0 ? std::copysign(1.0, u) : std::copysign(1.0, across(next.north, next.east));
+  const double side = u != 0 ? std::copysign(1.0, u) : std::copysign(1.0, across_next);
   const double out = half + 2 * params_.map_detour_clearance_m, back = -0.3;
-  MapPose point = *pose_;
-  point.north = passed.north + back * nn - side * out * ne;
-  point.east = passed.east + back * ne + side * out * nn;
-  return point;
+  const double nn = std::cos(passed.yaw), ne = std::sin(passed.yaw);  // normal
+  MappedGate waypoint = passed;  // beside the frame, just back on the entry side
+  waypoint.north = passed.north + back * nn - side * out * ne;
+  waypoint.east = passed.east + back * ne + side * out * nn;
+  return waypoint;
 }
 
 const TargetDecision& RacePlanner::with_bearing() {
@@ -156,14 +154,8 @@ const TargetDecision& RacePlanner::with_bearing() {
   if (has_map() && pose_ && !last_.finished) {
     const MappedGate& next = map_.gates[last_.gate_index];
     last_.next_gate_distance = std::hypot(next.north - pose_->north, next.east - pose_->east);
-    if (const auto around = detour()) {
-      MappedGate waypoint;
-      waypoint.north = around->north;
-      waypoint.east = around->east;
-      last_.next_gate_bearing = bearing_to(waypoint, *pose_);
-    } else {
-      last_.next_gate_bearing = bearing_to(map_.gates[last_.gate_index], *pose_);
-    }
+    const std::optional<MappedGate> around = detour();
+    last_.next_gate_bearing = bearing_to(around ? *around : next, *pose_);
   }
   return last_;
 }

@@ -43,6 +43,10 @@ double bearing_to(const MappedGate& gate, const MapPose& pose);
 // Horizontal angle from the optical axis to a box centre [rad], positive to the right, for a
 // forward-looking pinhole camera of hfov_rad over width_px.
 double box_bearing(double centre_x_px, double width_px, double hfov_rad);
+// A horizontal point in the gate's own frame [m]: along its normal (> 0 once through it) and
+// across it (along its bars, to the right of the direction of passage).
+double along_normal(const MappedGate& gate, double north, double east);
+double across_normal(const MappedGate& gate, double north, double east);
 // The straight path from -> to crosses the gate's plane in the direction of passage, within
 // inner_m / 2 + margin_m of its centre (both axes).
 bool crossed(const MappedGate& gate, const MapPose& from, const MapPose& to, double margin_m);

@@ -134,7 +134,7 @@ class RacePlanner {
   void acquire(std::span<const GateBox> boxes, int64_t t_ns);
   void pass_gate();
   bool where_map_expects(const GateBox& box) const;
-  std::optional<MapPose> detour() const;
+  std::optional<MappedGate> detour() const;
   bool near_mapped_gate() const;   // true without a map
   bool mapped_gate_ahead() const;  // near and before its plane; false without a map  // the waypoint around the passed gate, when in the way
   const TargetDecision& with_bearing();  // last_, with the map's bearing of the next gate
